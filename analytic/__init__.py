@@ -28,6 +28,7 @@ from .kinematics import CarrierFrameSpeeds, ContactSpeeds, carrier_frame_speeds,
 from .lubricant import dynamic_viscosity, kinematic_viscosity, vogel_constants, vogel_viscosity, walther_constants, walther_viscosity
 from .profiles import AnalyticProfiles, MeshProfiles, analytic_profiles
 from .stiffness import MeshStiffnessCycle, PairStiffness, mesh_stiffness_cycle, pair_stiffness, pair_stiffness_function
+from .transmission_error import ThermalTransmissionError, static_load_sharing, thermal_transmission_error
 from .tooth_compliance import ToothCompliance, fillet_foundation_compliance, sainsot_polynomials, tooth_compliance, tooth_model
 
 

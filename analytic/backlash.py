@@ -9,9 +9,13 @@ Thermal change at a contact position s: each gear's deformed flank near its cont
 the involute of base radius r_b' = r_b r'/r through the displaced point (the pressure angle at the
 point is kept, exact for a homothety) with half angle θ' of
 :func:`~planetherm.analytic.deformation.tooth_thermal_deformation`; its base thickness is
-s_b' = 2r_b'(θ' + inv α_r) (ring: the tooth's 2r_b'(θ' − inv α_r), space e_b' = 2πr_b'/z − that),
-base pitch p_b' = 2πr_b'/z (external: mean of the two gears). Uniform ΔT with the carrier at the
-same ΔT gives Δj = j α ΔT exactly.
+s_b' = 2r_b'(θ' + inv α_r) (ring: the tooth's 2r_b'(θ' − inv α_r)). The backlash is that of the
+driving gear's tooth (gear 1) in the space of gear 2, e_b2' = p_b2' − s_b2' with gear 2's **own**
+hot base pitch p_b2' = 2πr_b2'/z_2: the two gears' base pitches are not averaged, since a hot
+base-pitch mismatch p_b1' − p_b2' is a pitch error (the neighbouring pair's gap differs by it;
+the dynamics sees it as transmission error, :mod:`.transmission_error`). Uniform ΔT with the
+carrier (and, for the ring held in its housing, the housing) at the same ΔT gives Δj = j α ΔT
+exactly (docs/model.md §8).
 """
 from __future__ import annotations
 
@@ -116,6 +120,9 @@ def backlash_change(gearset, mesh: str, materials: dict, delta_t: dict, s_m=None
         Carrier temperature rise; if given, Δa = α_c ΔT_c a' (default: no carrier growth).
     carrier_expansion_per_k : float, optional
         α_c (default: the planet material's α).
+    deformation_options
+        ``ring_boundary``, ``housing_delta_t_k``, ``housing_expansion_per_k``, ``plane`` of
+        :func:`~planetherm.analytic.deformation.tooth_thermal_deformation`.
     """
     g = geometry.mesh_geometry(gearset, mesh)
     s = g.positions(n) if s_m is None else as_array(s_m)
@@ -127,7 +134,8 @@ def backlash_change(gearset, mesh: str, materials: dict, delta_t: dict, s_m=None
     a = g.centre_distance_m
     da = 0.0
     if carrier_delta_t_k is not None:
-        alpha_c = m1.thermal_expansion_per_k if carrier_expansion_per_k is None else carrier_expansion_per_k
+        alpha_c = materials["planet"].thermal_expansion_per_k if carrier_expansion_per_k is None \
+            else carrier_expansion_per_k
         da = alpha_c * float(carrier_delta_t_k) * a
     z1, z2 = g.z_1, g.z_2
     if g.internal:
@@ -137,8 +145,7 @@ def backlash_change(gearset, mesh: str, materials: dict, delta_t: dict, s_m=None
         lin = linearised_backlash_change(True, g.operating_pressure_angle_rad, rb1n - rb1, rb2n - rb2,
                                          sb1n - sb1, eb2n - eb2, da)
     else:
-        pb = np.pi * (rb1 / z1 + rb2 / z2)
-        pbn = np.pi * (rb1n / z1 + rb2n / z2)
+        pb, pbn = 2 * np.pi * rb2 / z2, 2 * np.pi * rb2n / z2  # gear 2's own base pitch
         j0 = external_backlash(pb, sb1, sb2, rb1, rb2, a)
         j1 = external_backlash(pbn, sb1n, sb2n, rb1n, rb2n, a + da)
         lin = linearised_backlash_change(False, g.operating_pressure_angle_rad, rb1n - rb1, rb2n - rb2,

@@ -85,7 +85,7 @@ def mesh_contact_state(gearset, mesh: str, materials: dict, lubricant, sun_speed
                        load_sharing: str = "iso_tr_13989", conversion: float = 0.95,
                        oil_temperature_k: float | None = None,
                        body_temperature_k: dict | None = None,
-                       viscosity_model: str = "walther") -> MeshContactState:
+                       viscosity_model: str = "walther", friction_factor: float = 1.0) -> MeshContactState:
     """Contact state along the LOA of ``mesh`` (model.md §1–3).
 
     Parameters
@@ -110,8 +110,11 @@ def mesh_contact_state(gearset, mesh: str, materials: dict, lubricant, sun_speed
     body_temperature_k : dict, optional
         Bulk temperature per gear for E(T) in Hertz (default: each material's reference
         temperature, i.e. E_0).
+    friction_factor : float
+        Multiplies the friction coefficient of the model (sensitivity studies; default 1).
     """
     choice("friction", friction, FRICTION_MODELS)
+    friction_factor = float(positive("friction_factor", friction_factor))
     choice("load_sharing", load_sharing, LOAD_SHARING)
     g = geometry.mesh_geometry(gearset, mesh)
     s = g.positions(n) if s_m is None else as_array(s_m)
@@ -151,6 +154,7 @@ def mesh_contact_state(gearset, mesh: str, materials: dict, lubricant, sun_speed
             f_n / b, om1 * g.rho_1(sc) + om2 * g.rho_2(sc), float(r_c), eta, ra, d1)))
     else:
         mu = np.where(inside, benedict_kelley_friction(w, vs, np.maximum(vsum, 1e-12), eta), 0.0)
+    mu = friction_factor * mu
     q = local_heat_flux(mu, hz.mean_pressure_pa, vs, conversion)
     beta1 = blok_partition(u1, u2, m1.thermal_effusivity, m2.thermal_effusivity)
     return MeshContactState(

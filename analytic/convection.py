@@ -65,27 +65,40 @@ def oil_properties(lubricant, temperature_k: float, viscosity_model: str = "walt
                            lubricant.specific_heat_j_per_kg_k, lubricant.conductivity_w_per_m_k)
 
 
-def mist_properties(oil: FluidProperties, air: FluidProperties, oil_volume_fraction: float) -> FluidProperties:
-    """Oil–air mist as a homogeneous mixture with oil volume fraction φ [L] (model.md §4).
+MIST_RULES = ("volume", "dilute")
 
-    ρ = φρ_o + (1−φ)ρ_a; μ = φμ_o + (1−φ)μ_a; k = φk_o + (1−φ)k_a (volume-weighted);
-    ρc_p volume-weighted, i.e. c_p = (φρ_o c_o + (1−φ)ρ_a c_a)/ρ (keeps the heat capacity per
-    volume exact).
+
+def mist_properties(oil: FluidProperties, air: FluidProperties, oil_volume_fraction: float,
+                    rule: str = "volume") -> FluidProperties:
+    """Oil–air mist with oil volume fraction φ [L] (model.md §4).
+
+    ``rule="volume"`` (homogeneous mixture): ρ, μ and k volume-weighted, ρ = φρ_o + (1−φ)ρ_a,
+    μ = φμ_o + (1−φ)μ_a, k = φk_o + (1−φ)k_a.
+    ``rule="dilute"`` (droplets suspended in air, φ ≪ 1): Einstein (1906) viscosity
+    μ = μ_a(1 + 2.5φ) and Maxwell (1873) conductivity
+    k = k_a[1 + 3φ(k_o − k_a)/(k_o + 2k_a − φ(k_o − k_a))]; the carrier gas sets the transport
+    properties, so Pr stays near that of air.
+    Both: ρc_p volume-weighted, c_p = (φρ_o c_o + (1−φ)ρ_a c_a)/ρ (the heat capacity per volume exact).
     """
     phi = float(oil_volume_fraction)
     if not 0.0 <= phi <= 1.0:
         raise InputError("oil_volume_fraction", oil_volume_fraction, "0 <= phi <= 1")
+    choice("mist rule", rule, MIST_RULES)
     rho = phi * oil.density_kg_per_m3 + (1 - phi) * air.density_kg_per_m3
-    return FluidProperties(
-        "mist", oil.temperature_k, rho,
-        phi * oil.dynamic_viscosity_pa_s + (1 - phi) * air.dynamic_viscosity_pa_s,
-        (phi * oil.density_kg_per_m3 * oil.specific_heat_j_per_kg_k
-         + (1 - phi) * air.density_kg_per_m3 * air.specific_heat_j_per_kg_k) / rho,
-        phi * oil.conductivity_w_per_m_k + (1 - phi) * air.conductivity_w_per_m_k)
+    cp = (phi * oil.density_kg_per_m3 * oil.specific_heat_j_per_kg_k
+          + (1 - phi) * air.density_kg_per_m3 * air.specific_heat_j_per_kg_k) / rho
+    if rule == "volume":
+        mu = phi * oil.dynamic_viscosity_pa_s + (1 - phi) * air.dynamic_viscosity_pa_s
+        k = phi * oil.conductivity_w_per_m_k + (1 - phi) * air.conductivity_w_per_m_k
+    else:
+        mu = air.dynamic_viscosity_pa_s * (1 + 2.5 * phi)
+        ko, ka = oil.conductivity_w_per_m_k, air.conductivity_w_per_m_k
+        k = ka * (1 + 3 * phi * (ko - ka) / (ko + 2 * ka - phi * (ko - ka)))
+    return FluidProperties("mist", oil.temperature_k, rho, mu, cp, k)
 
 
 def fluid_properties(medium: str, temperature_k: float, lubricant=None,
-                     oil_volume_fraction: float = 0.05) -> FluidProperties:
+                     oil_volume_fraction: float = 0.05, mist_rule: str = "volume") -> FluidProperties:
     """Properties of ``medium`` in {"oil", "air", "mist"} at ``temperature_k`` (the medium is an
     explicit choice: it decides whether the gears heat up at all, model.md §4)."""
     choice("medium", medium, MEDIA)
@@ -96,14 +109,26 @@ def fluid_properties(medium: str, temperature_k: float, lubricant=None,
     oil = oil_properties(lubricant, temperature_k)
     if medium == "oil":
         return oil
-    return mist_properties(oil, air_properties(temperature_k), oil_volume_fraction)
+    return mist_properties(oil, air_properties(temperature_k), oil_volume_fraction, mist_rule)
 
 
-def medium_properties(lubricant, temperature_k: float | None = None) -> FluidProperties:
+def medium_properties(lubricant, temperature_k: float | None = None, mist_rule: str = "volume") -> FluidProperties:
     """Properties of the lubricant's own ``medium`` and ``oil_volume_fraction`` at
-    ``temperature_k`` (default: the oil inlet temperature)."""
+    ``temperature_k`` (default: the oil inlet temperature); ``mist_rule`` of :func:`mist_properties`."""
     t = lubricant.inlet_temperature_k if temperature_k is None else temperature_k
-    return fluid_properties(lubricant.medium, t, lubricant, getattr(lubricant, "oil_volume_fraction", 0.05))
+    return fluid_properties(lubricant.medium, t, lubricant, getattr(lubricant, "oil_volume_fraction", 0.05),
+                            mist_rule)
+
+
+class _DefaultOptions:
+    mist_property_rule = "volume"
+    flank_length_scale = "pitch_radius"
+    convection_factor = 1.0
+
+
+def _model(case):
+    """The case's model options (``case.model``; the defaults for objects without them)."""
+    return getattr(case, "model", None) or _DefaultOptions
 
 
 def disc_htc_laminar(omega_rad_per_s: float, fluid: FluidProperties, wall_exponent: float = 2.0) -> float:
@@ -188,21 +213,29 @@ def body_spin_rad_per_s(case_or_gearset, sun_speed_rad_per_s: float, gear: str) 
 def case_end_face_htc(case, gear: str, radius_m, sun_speed_rad_per_s: float | None = None,
                       temperature_k: float | None = None, regime: str = "local"):
     """End-face h(r) (W/(m² K)) of ``gear`` for ``case``: the case's medium at the oil inlet
-    temperature (or ``temperature_k``), spin from :func:`body_spin_rad_per_s`."""
+    temperature (or ``temperature_k``), spin from :func:`body_spin_rad_per_s`; the case's
+    ``model.mist_property_rule`` and ``model.convection_factor`` apply."""
     w_s = case.operating_point.sun_speed_rad_per_s if sun_speed_rad_per_s is None else sun_speed_rad_per_s
-    fluid = medium_properties(case.lubricant, temperature_k)
-    return end_face_htc(body_spin_rad_per_s(case, w_s, gear), radius_m, fluid, regime)
+    opts = _model(case)
+    fluid = medium_properties(case.lubricant, temperature_k, opts.mist_property_rule)
+    return opts.convection_factor * end_face_htc(body_spin_rad_per_s(case, w_s, gear), radius_m, fluid, regime)
 
 
 def case_flank_htc(case, gear: str, radius_m=None, sun_speed_rad_per_s: float | None = None,
                    temperature_k: float | None = None, length_m: float | None = None):
     """Flank h (W/(m² K)) of ``gear`` for ``case``: u = ω r with ω from
-    :func:`body_spin_rad_per_s`, L = pitch radius (default), r = pitch radius by default."""
+    :func:`body_spin_rad_per_s`, r = pitch radius by default; L from the case's
+    ``model.flank_length_scale`` (pitch radius, or the tooth depth (h_a* + h_f*) m) unless
+    ``length_m`` is given; ``model.mist_property_rule`` and ``model.convection_factor`` apply."""
     from ._common import geometry
 
     gs = case.gearset
     r_p = geometry.gear_radii(gs, gear).pitch_m
     w_s = case.operating_point.sun_speed_rad_per_s if sun_speed_rad_per_s is None else sun_speed_rad_per_s
     r = as_array(r_p if radius_m is None else radius_m)
-    fluid = medium_properties(case.lubricant, temperature_k)
-    return flank_htc(body_spin_rad_per_s(case, w_s, gear) * r, r_p if length_m is None else length_m, fluid)
+    opts = _model(case)
+    if length_m is None:
+        length_m = r_p if opts.flank_length_scale == "pitch_radius" else \
+            (gs.addendum_coef + gs.dedendum_coef) * gs.module_m
+    fluid = medium_properties(case.lubricant, temperature_k, opts.mist_property_rule)
+    return opts.convection_factor * flank_htc(body_spin_rad_per_s(case, w_s, gear) * r, length_m, fluid)

@@ -40,7 +40,8 @@ def thermal_displacement(gearset, mesh: str, materials: dict, delta_t: dict, s_m
                                       m.poisson_ratio, **deformation_options)
         total = total + flank_normal_displacement(d, rb, gear == "ring")
     if carrier_delta_t_k is not None:
-        alpha_c = materials[g.gear_1].thermal_expansion_per_k if carrier_expansion_per_k is None else carrier_expansion_per_k
+        alpha_c = materials["planet"].thermal_expansion_per_k if carrier_expansion_per_k is None \
+            else carrier_expansion_per_k
         da = alpha_c * float(carrier_delta_t_k) * g.centre_distance_m
         total = total + (1 if g.internal else -1) * da * math.sin(g.operating_pressure_angle_rad)
     return total
@@ -87,7 +88,8 @@ class CoupledMeshStiffness:
 
 def coupled_mesh_stiffness(gearset, mesh: str, materials: dict, delta_t: dict, sun_torque_n_m: float,
                            bulk_temperature_k: dict | None = None, n_phase: int = 200,
-                           carrier_delta_t_k=None, stiffness_options: dict | None = None,
+                           carrier_delta_t_k=None, carrier_expansion_per_k=None,
+                           stiffness_options: dict | None = None,
                            **deformation_options) -> CoupledMeshStiffness:
     """Coupled (thermal + elastic) mesh stiffness over one mesh cycle, and the alternative.
 
@@ -101,6 +103,11 @@ def coupled_mesh_stiffness(gearset, mesh: str, materials: dict, delta_t: dict, s
         For F_n = T_s/(N r_bs).
     bulk_temperature_k : dict, optional
         Absolute bulk temperature per gear for E(T) in k_m (default: E_0).
+    carrier_delta_t_k, carrier_expansion_per_k : float, optional
+        Carrier temperature rise (K) and α_c (1/K).
+    deformation_options
+        ``ring_boundary``, ``housing_delta_t_k``, … of
+        :func:`~planetherm.analytic.deformation.tooth_thermal_deformation`.
     """
     g = geometry.mesh_geometry(gearset, mesh)
     opts = stiffness_options or {}
@@ -115,7 +122,7 @@ def coupled_mesh_stiffness(gearset, mesh: str, materials: dict, delta_t: dict, s
         if np.any(ok):
             k = k_pair(s[ok])
             d = thermal_displacement(gearset, mesh, materials, delta_t, s[ok], carrier_delta_t_k,
-                                     **deformation_options)
+                                     carrier_expansion_per_k, **deformation_options)
             num[ok] += k * d
             den[ok] += k
     delta = num / den
@@ -123,7 +130,8 @@ def coupled_mesh_stiffness(gearset, mesh: str, materials: dict, delta_t: dict, s
     k_t = thermal_stiffness(f_n, delta)
     k_c = coupled_stiffness(cyc.stiffness_n_per_m, k_t)
     bl = backlash_change(gearset, mesh, materials, delta_t, s_m=np.array([g.s_c_m]),
-                         carrier_delta_t_k=carrier_delta_t_k, **deformation_options)
+                         carrier_delta_t_k=carrier_delta_t_k, carrier_expansion_per_k=carrier_expansion_per_k,
+                         **deformation_options)
     return CoupledMeshStiffness(mesh, phase, f_n, cyc.stiffness_n_per_m, delta, k_t, k_c, cyc.mean_n_per_m,
                                 float(np.mean(k_c)), delta, bl.nominal_m / 2,
                                 float((bl.nominal_m + bl.exact_m[0]) / 2))

@@ -5,10 +5,11 @@ u = (1+ν)α I(r)/r + C_1 r + C_2/r, I(r) = ∫_a^r ΔT ξ dξ); model.md §6–
 on the body, thickness s'(r') = s(r)(1 + αΔT(r)) at r' = r + u_t(r), no double counting of the hoop
 growth). Lengths m, temperatures K (rises ΔT over the assembly temperature).
 
-Boundary conditions: the sun and planet bodies (bore → root circle) are free annuli; the ring rim
-(root circle → outer radius) is **free on its outer face** in this analytic model (model.md §7; the
-FE may hold the outer wall, which is why it gives smaller values). The outer-fixed annulus is
-offered as ``boundary="outer_fixed"`` for comparison.
+Boundary conditions: the sun and planet bodies (bore → root circle) are free annuli. The ring rim
+(root circle → outer radius) is either **free on its outer face** (``"free"``: the study's analytic
+model, model.md §7) or **held by the housing** (``"outer_fixed"``: the outer wall follows the
+housing's own thermal growth u(b) = α_h ΔT_h b, zero for a housing at the assembly temperature —
+the boundary of the FE model, used for backlash and stiffness).
 """
 from __future__ import annotations
 
@@ -51,12 +52,15 @@ def _integral(f, a, b):
 
 def annulus_radial_displacement(radius_m, delta_t, inner_radius_m: float, outer_radius_m: float,
                                 expansion_per_k: float, poisson_ratio: float, boundary: str = "free",
-                                plane: str = "stress"):
+                                plane: str = "stress", outer_displacement_m: float = 0.0):
     """Radial displacement u(r) (m) of an annulus a <= r <= b heated by ΔT(r) (model.md §6).
 
     u = (1+ν)α I(r)/r + C_1 r + C_2/r with
     free–free: C_1 = (1−ν)α I_b/(b² − a²), C_2 = (1+ν)α a² I_b/(b² − a²);
-    outer fixed, inner free: u = (1+ν)α I/r − (1+ν)α I_b[(1−ν)r + (1+ν)a²/r]/[(1−ν)b² + (1+ν)a²].
+    outer wall at u(b) = u_b, inner free (σ_r(a) = 0):
+    u = (1+ν)α I/r − (1+ν)α I_b[(1−ν)r + (1+ν)a²/r]/[(1−ν)b² + (1+ν)a²]
+    + u_b [(1−ν)r + (1+ν)a²/r]/[(1−ν)b + (1+ν)a²/b]
+    (Timoshenko & Goodier §150 with the homogeneous solution A r + B/r fitted to u(b) = u_b).
     Plane strain: ν → ν/(1−ν), α → (1+ν)α. A solid disc is a = 0.
 
     Parameters
@@ -71,6 +75,8 @@ def annulus_radial_displacement(radius_m, delta_t, inner_radius_m: float, outer_
         α (1/K) and ν.
     boundary : {"free", "outer_fixed"}
     plane : {"stress", "strain"}
+    outer_displacement_m : float
+        u(b) of ``"outer_fixed"`` (m): the housing's growth; 0 holds the wall where it was.
     """
     choice("boundary", boundary, BOUNDARIES)
     choice("plane", plane, ("stress", "strain"))
@@ -89,8 +95,9 @@ def annulus_radial_displacement(radius_m, delta_t, inner_radius_m: float, outer_
         c1 = (1 - nu) * alpha * i_b / (b ** 2 - a ** 2)
         c2 = (1 + nu) * alpha * a ** 2 * i_b / (b ** 2 - a ** 2)
         return (1 + nu) * alpha * i_r / r + c1 * r + c2 / r
-    return (1 + nu) * alpha * i_r / r - (1 + nu) * alpha * i_b * (
-        (1 - nu) * r + (1 + nu) * a ** 2 / r) / ((1 - nu) * b ** 2 + (1 + nu) * a ** 2)
+    shape = (1 - nu) * r + (1 + nu) * a ** 2 / r
+    return (1 + nu) * alpha * i_r / r - (1 + nu) * alpha * i_b * shape / ((1 - nu) * b ** 2 + (1 + nu) * a ** 2) \
+        + float(outer_displacement_m) * shape / ((1 - nu) * b + (1 + nu) * a ** 2 / b)
 
 
 @dataclass(frozen=True)
@@ -116,12 +123,15 @@ class ToothThermalDeformation:
 
 def tooth_thermal_deformation(gearset, gear: str, radius_m, delta_t, expansion_per_k: float,
                               poisson_ratio: float, ring_boundary: str = "free",
-                              plane: str = "stress") -> ToothThermalDeformation:
+                              plane: str = "stress", housing_delta_t_k: float = 0.0,
+                              housing_expansion_per_k: float | None = None) -> ToothThermalDeformation:
     """Tooth radial and circumferential thermal growth on ``gear`` (model.md §7).
 
     External: u_t(r) = u_body(r_f) + ∫_{r_f}^{r} αΔT dξ (body = free annulus bore → r_f).
     Ring (teeth inward): u_t(r) = u_body(r_f2) − ∫_r^{r_f2} αΔT dξ (rim r_f2 → r_out, outer face
-    free by default — ``ring_boundary="outer_fixed"`` holds it).
+    free by default — ``ring_boundary="outer_fixed"`` holds it in a housing whose temperature
+    rise ``housing_delta_t_k`` (K) and expansion ``housing_expansion_per_k`` (1/K; default the
+    ring's α) move the wall by u(r_out) = α_h ΔT_h r_out).
     Thickness s'(r') = s(r)(1 + αΔT(r)) at r' = r + u_t. Uniform ΔT gives r' = r(1 + αΔT) and
     θ' = θ: the homothety (tested).
 
@@ -144,8 +154,11 @@ def tooth_thermal_deformation(gearset, gear: str, radius_m, delta_t, expansion_p
     a_dt = lambda xi: alpha * dt(xi)  # noqa: E731
     rf = rad.root_m
     if gear == "ring":
-        u_b = float(annulus_radial_displacement(np.array(rf), dt, rf, gearset.ring_outer_radius_m,
-                                                alpha, poisson_ratio, ring_boundary, plane))
+        r_out = gearset.ring_outer_radius_m
+        a_h = alpha if housing_expansion_per_k is None else float(housing_expansion_per_k)
+        u_b = float(annulus_radial_displacement(np.array(rf), dt, rf, r_out, alpha, poisson_ratio,
+                                                ring_boundary, plane,
+                                                outer_displacement_m=a_h * float(housing_delta_t_k) * r_out))
         u_t = u_b - (_integral(a_dt, 0.0, np.full_like(r, rf)) - _integral(a_dt, 0.0, r))
     else:
         bore = gearset.bore_radius_sun_m if gear == "sun" else gearset.bore_radius_planet_m

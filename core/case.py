@@ -18,7 +18,8 @@ except ModuleNotFoundError:  # pragma: no cover
 from planetherm.errors import InputError, check_range, suggest
 from planetherm.geometry.gearset import GearSet
 
-__all__ = ["Material", "Lubricant", "OperatingPoint", "Sweeps", "DynamicsSettings", "Case", "load_case",
+__all__ = ["Material", "Lubricant", "OperatingPoint", "Sweeps", "DynamicsSettings", "ThermalState",
+           "ModelOptions", "Case", "load_case",
            "reference_case_path", "case_to_toml", "rpm_to_rad_per_s", "rad_per_s_to_rpm"]
 
 ZERO_CELSIUS_K = 273.15
@@ -165,6 +166,9 @@ class Sweeps:
         return [OperatingPoint(self.torque_speed_rad_per_s, t) for t in self.torque_n_m]
 
 
+THERMAL_OMEGA = ("extend", "restrict")
+
+
 @dataclass(frozen=True)
 class DynamicsSettings:
     """Parameters of the nonlinear dynamic model that the study does not give (SI).
@@ -173,7 +177,11 @@ class DynamicsSettings:
     of the static transmission error of each mesh (manufacturing error, the same in the original
     and the thermal system; 5 µm is about ISO 1328-1 grade 6–7 for m = 2 mm);
     ``friction_coefficient`` μ of the tooth friction forces; the Ω range of the bifurcation
-    diagrams, Ω = ω_m/ω_n.
+    diagrams, Ω = ω_m/ω_n. ``thermal_omega``: how the thermal diagrams cover that range —
+    ``"extend"`` (the default) computes thermal operating points at sun speeds up to the one of
+    ``omega_max`` at the speed sweep's torque, so that every Ω has thermal data of its own
+    operating point; ``"restrict"`` draws the thermal diagrams only over the Ω range of the
+    case's speed sweep. Thermal data are never held constant beyond the computed speeds.
     """
 
     damping_ratio: float = 0.05
@@ -181,14 +189,119 @@ class DynamicsSettings:
     friction_coefficient: float = 0.05
     omega_min: float = 0.05
     omega_max: float = 2.0
+    thermal_omega: str = "extend"
 
     def __post_init__(self):
         f = "dynamics."
+        if self.thermal_omega not in THERMAL_OMEGA:
+            raise InputError(f + "thermal_omega", self.thermal_omega, "one of " + ", ".join(map(repr, THERMAL_OMEGA)),
+                             suggest(str(self.thermal_omega), THERMAL_OMEGA))
         check_range(f + "damping_ratio", self.damping_ratio, lo=0, hi=1)
         check_range(f + "transmission_error_m", self.transmission_error_m, lo=0, hi=1e-3)
         check_range(f + "friction_coefficient", self.friction_coefficient, lo=0, hi=0.5)
         check_range(f + "omega_min", self.omega_min, lo=0, lo_open=True)
         check_range(f + "omega_max", self.omega_max, lo=self.omega_min, lo_open=True)
+
+
+TEMPERATURE_KEYWORDS = ("assembly", "oil", "planet_mean")
+
+
+def _temperature_choice(field: str, value):
+    """A temperature (K, float) or one of :data:`TEMPERATURE_KEYWORDS`."""
+    if isinstance(value, str):
+        if value not in TEMPERATURE_KEYWORDS:
+            raise InputError(field, value, "a temperature or one of " + ", ".join(map(repr, TEMPERATURE_KEYWORDS)),
+                             suggest(value, TEMPERATURE_KEYWORDS))
+        return value
+    check_range(field, value, lo=150.0, hi=700.0)
+    return float(value)
+
+
+@dataclass(frozen=True)
+class ThermalState:
+    """The thermal reference state of the set (SI, docs/model.md §8 "reference state").
+
+    Every thermal strain counts from ``assembly_temperature_k``, the temperature at which the
+    set was cut and assembled (its nominal geometry and backlash). ``carrier_temperature_k`` and
+    ``housing_temperature_k`` (the housing holds the ring's outer wall) are each a temperature
+    (K) or a keyword: ``"assembly"`` (they stay at the assembly temperature), ``"oil"`` (the oil
+    inlet temperature: what a gearbox at steady state has, the default) or ``"planet_mean"``
+    (the planets' mean FE temperature). ``carrier_expansion_per_k`` and
+    ``housing_expansion_per_k``: their expansion coefficients α (1/K; default steel, as the gears).
+    """
+
+    assembly_temperature_k: float = 293.15
+    carrier_temperature_k: object = "oil"
+    housing_temperature_k: object = "oil"
+    carrier_expansion_per_k: float = 11.5e-6
+    housing_expansion_per_k: float = 11.5e-6
+
+    def __post_init__(self):
+        f = "thermal_state."
+        check_range(f + "assembly_temperature_k", self.assembly_temperature_k, lo=150.0, hi=700.0)
+        for name in ("carrier_temperature_k", "housing_temperature_k"):
+            object.__setattr__(self, name, _temperature_choice(f + name, getattr(self, name)))
+        check_range(f + "carrier_expansion_per_k", self.carrier_expansion_per_k, lo=0.0, hi=1e-4)
+        check_range(f + "housing_expansion_per_k", self.housing_expansion_per_k, lo=0.0, hi=1e-4)
+
+    def resolve(self, which: str, oil_k: float, planet_mean_k: float | None = None) -> float:
+        """The temperature (K) of ``which`` ("carrier" or "housing") for an oil temperature
+        ``oil_k`` and the planets' mean temperature ``planet_mean_k`` (K)."""
+        v = getattr(self, f"{which}_temperature_k")
+        if v == "assembly":
+            return float(self.assembly_temperature_k)
+        if v == "oil":
+            return float(oil_k)
+        if v == "planet_mean":
+            if planet_mean_k is None:
+                raise InputError(f"thermal_state.{which}_temperature_k", v, "a planet temperature to refer to")
+            return float(planet_mean_k)
+        return float(v)
+
+    def describe(self) -> str:
+        """The reference state in words (for reports)."""
+        def say(v):
+            if isinstance(v, str):
+                return {"assembly": "at the assembly temperature", "oil": "at the oil inlet temperature",
+                        "planet_mean": "at the planets' mean temperature"}[v]
+            return f"at {v - ZERO_CELSIUS_K:.1f} °C"
+        return (f"thermal strains count from the assembly temperature "
+                f"{self.assembly_temperature_k - ZERO_CELSIUS_K:.1f} °C; carrier "
+                f"{say(self.carrier_temperature_k)} (α = {self.carrier_expansion_per_k:.3g} 1/K); housing holding "
+                f"the ring's outer wall {say(self.housing_temperature_k)} (α = {self.housing_expansion_per_k:.3g} 1/K)")
+
+
+MIST_RULES = ("volume", "dilute")
+FLANK_LENGTHS = ("pitch_radius", "tooth_depth")
+
+
+@dataclass(frozen=True)
+class ModelOptions:
+    """The least certain modelling inputs, as named options (docs/model.md §3–4; the
+    ranges of ``planetherm sensitivity`` are in :mod:`planetherm.validation.sensitivity`).
+
+    ``mist_property_rule``: ``"volume"`` — every property of the oil–air mist volume-weighted
+    (homogeneous mixture; the default) — or ``"dilute"`` — a dilute suspension of droplets in
+    air: Einstein's viscosity μ = μ_a(1 + 2.5φ) and Maxwell's conductivity, ρ and ρc_p
+    volume-weighted. ``flank_length_scale``: characteristic length L of the Handschuh flank
+    correlation, the pitch radius (default) or the tooth depth (h_a + h_f)·m.
+    ``convection_factor`` multiplies every convection coefficient (flanks and end faces);
+    ``friction_factor`` multiplies the friction coefficient of the friction model.
+    """
+
+    mist_property_rule: str = "volume"
+    flank_length_scale: str = "pitch_radius"
+    convection_factor: float = 1.0
+    friction_factor: float = 1.0
+
+    def __post_init__(self):
+        f = "model."
+        for name, allowed in (("mist_property_rule", MIST_RULES), ("flank_length_scale", FLANK_LENGTHS)):
+            v = getattr(self, name)
+            if v not in allowed:
+                raise InputError(f + name, v, "one of " + ", ".join(map(repr, allowed)), suggest(str(v), allowed))
+        check_range(f + "convection_factor", self.convection_factor, lo=0.05, hi=20.0)
+        check_range(f + "friction_factor", self.friction_factor, lo=0.05, hi=5.0)
 
 
 @dataclass(frozen=True)
@@ -201,6 +314,8 @@ class Case:
     operating_point: OperatingPoint = field(default_factory=OperatingPoint)
     sweeps: Sweeps = field(default_factory=Sweeps)
     dynamics: DynamicsSettings = field(default_factory=DynamicsSettings)
+    thermal_state: ThermalState = field(default_factory=ThermalState)
+    model: ModelOptions = field(default_factory=ModelOptions)
     title: str = ""
 
     def to_dict(self) -> dict:
@@ -219,7 +334,8 @@ _UNITS = {
     "_c": ("_k", lambda v: v + ZERO_CELSIUS_K),
     "_cst": ("_m2_per_s", lambda v: v * 1e-6),
 }
-_SECTIONS = {"gearset": GearSet, "material": Material, "lubricant": Lubricant, "dynamics": DynamicsSettings}
+_SECTIONS = {"gearset": GearSet, "material": Material, "lubricant": Lubricant, "dynamics": DynamicsSettings,
+             "thermal_state": ThermalState, "model": ModelOptions}
 
 
 def _edge_keys(cls) -> dict[str, tuple[str, object]]:
@@ -311,7 +427,8 @@ def load_case(path=None) -> Case:
     """Load a case file (TOML, engineering units) into a validated :class:`Case`.
 
     ``path=None`` loads the shipped reference case. Sections: ``[gearset]``, ``[material]``,
-    ``[lubricant]``, ``[operating_point]``, ``[sweeps]``, ``[dynamics]``; a missing section or key takes the
+    ``[lubricant]``, ``[operating_point]``, ``[sweeps]``, ``[dynamics]``, ``[thermal_state]``,
+    ``[model]``; a missing section or key takes the
     reference default.
     """
     p = reference_case_path() if path is None else Path(path)
@@ -323,7 +440,8 @@ def load_case(path=None) -> Case:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError("case file", str(p), "valid TOML", f"Parse error: {exc}") from None
-    allowed = {"title", "gearset", "material", "lubricant", "operating_point", "sweeps", "dynamics"}
+    allowed = {"title", "gearset", "material", "lubricant", "operating_point", "sweeps", "dynamics",
+               "thermal_state", "model"}
     for k in data:
         if k not in allowed:
             raise InputError(k, data[k], "a section among " + ", ".join(sorted(allowed)), suggest(k, allowed))
@@ -345,7 +463,7 @@ def case_to_toml(case: Case) -> str:
         return repr(float(v)) if isinstance(v, float) else repr(v)
 
     lines = [f"title = {fmt(case.title)}"]
-    for sec in ("gearset", "material", "lubricant", "operating_point", "dynamics"):
+    for sec in ("gearset", "material", "lubricant", "operating_point", "dynamics", "thermal_state", "model"):
         lines.append(f"\n[{sec}]")
         obj = getattr(case, sec)
         for f in fields(obj):

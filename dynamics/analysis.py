@@ -172,17 +172,22 @@ class ImpactState:
         return IMPACT_STATES.index(self.state)
 
 
-def impact_state(deflection, half_backlash, tangential_tol=0.02):
+def impact_state(deflection, half_backlash, tangential_band=0.02):
     """Impact state of a mesh from its deflection history (model.md §9).
 
-    none: min δ > b (1 + tol); tangential: |min δ − b| ≤ tol·b (grazing); single-sided:
-    −b < min δ < b; double-sided: min δ ≤ −b. Fractions from the (uniformly sampled) history.
-    With b = 0 "tangential" uses ``tol`` times the deflection amplitude.
+    none: min δ > b + β; tangential (grazing): |min δ − b| ≤ β; single-sided: −b < min δ < b − β;
+    double-sided: min δ ≤ −b. Fractions from the (uniformly sampled) history.
+
+    The grazing band β = ``tangential_band`` is an absolute length in the units of δ and b — in
+    the dimensionless dynamics a fraction of the characteristic length b_c, the same for every
+    system compared. A fixed band makes the state depend only on min δ − b as long as there is
+    no back contact, so a pure backlash shift (δ and b moved together) cannot relabel a motion;
+    a band proportional to b would.
     """
     d = np.asarray(deflection, float).ravel()
     b = float(half_backlash)
     lo, hi = float(d.min()), float(d.max())
-    band = tangential_tol * (b if b > 0 else max(hi - lo, 1e-300))
+    band = float(tangential_band)
     if lo > b + band:
         state = "none"
     elif abs(lo - b) <= band:

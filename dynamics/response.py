@@ -97,6 +97,9 @@ def steady_response(system: ForcedSystem, *, n_transient=500, n_record=200, y0=N
                           motion, impacts, run.y_final, run.nfev, run.status)
 
 
+TANGENTIAL_BAND = 0.02  # grazing band of the impact states, in units of the characteristic length b_c
+
+
 def planetary_impacts(system, t, Y):
     """Impact state of every mesh (dict mesh name → list over planets) from dense samples."""
     params = system.params
@@ -106,6 +109,7 @@ def planetary_impacts(system, t, Y):
     for j, name in enumerate(("sun_planet", "planet_ring")):
         mesh = getattr(params, name)
         b = mesh.backlash_per_planet(params.n_planets) / bc
-        out[name] = [impact_state(mq.deflection_all[j][:, i], b[i])
+        # grazing band: 2 % of the characteristic length b_c (deflections are in units of b_c)
+        out[name] = [impact_state(mq.deflection_all[j][:, i], b[i], TANGENTIAL_BAND)
                      for i in range(params.n_planets)]
     return out

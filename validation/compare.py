@@ -56,7 +56,7 @@ def deformation_rows(res: dict) -> list[list]:
                      100 * np.mean(np.abs(diff)) / scale, "yes" if rise else "no",
                      "yes" if np.all(diff >= 0) else f"no ({100 * np.mean(diff >= 0):.0f} % of points)"])
         if g == "ring":
-            an_fixed = _root_to_tip(g, res[f"flank_r_{tag}"], res[f"an_fixed_dn_{tag}"])[1]
+            an_fixed = _root_to_tip(g, res[f"flank_r_{tag}"], res[f"an_held_dn_{tag}"])[1]
             d2 = an_fixed - fe
             rows.append(["ring (analytic with outer wall fixed)", fe.max() * 1e6, an_fixed.max() * 1e6,
                          np.max(np.abs(d2)) * 1e6, np.mean(np.abs(d2)) * 1e6,

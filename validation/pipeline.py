@@ -22,7 +22,7 @@ from planetherm.case import rpm_to_rad_per_s
 from planetherm.validation import provenance
 from planetherm.validation.cache import Cache
 from planetherm.validation.thermal_chain import ChainSettings
-from planetherm.validation.thermal_sweep import run_thermal_sweep
+from planetherm.validation.thermal_sweep import run_thermal_points, run_thermal_sweep
 
 __all__ = ["RunProfile", "PROFILES", "run_pipeline", "save_sweep"]
 
@@ -88,8 +88,14 @@ def run_pipeline(case, outdir: Path, quick: bool = False, scheduler=None, worker
     save_sweep(speed_sweep, outdir / "data" / "thermal_speed.npz")
     save_sweep(torque_sweep, outdir / "data" / "thermal_torque.npz")
 
-    dyn = run_dynamics_stage(case, prof, speed_sweep, torque_sweep, outdir, cache,
+    def thermal_points(ops):
+        return run_thermal_points(case, prof.chain_settings(), cache, ops, workers=workers, scheduler=scheduler,
+                                  desc="thermal chain (FE), dynamics' extra points")
+
+    dyn = run_dynamics_stage(case, prof, speed_sweep, torque_sweep, outdir, cache, thermal_points,
                              scheduler=scheduler, workers=workers)
+    save_sweep(dyn.speed_sweep, outdir / "data" / "thermal_speed_dynamics.npz")
+    save_sweep(dyn.rich_torque_sweep, outdir / "data" / "thermal_torque_rich.npz")
     elapsed = time.perf_counter() - t_start
     report = write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir, elapsed)
     (outdir / "data" / "run.json").write_text(json.dumps(

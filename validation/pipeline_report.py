@@ -16,12 +16,14 @@ from planetherm.validation import claims as cl
 from planetherm.validation import figures
 from planetherm.validation.compare import HEADERS as DEFORMATION_HEADERS
 from planetherm.validation.compare import deformation_panels, deformation_rows
-from planetherm.validation.dynamics_stage import SYSTEM_TITLES
+from planetherm.errors import InputError
+from planetherm.validation.dynamics_stage import READING_TITLES, READINGS, SYSTEM_TITLES
 from planetherm.validation.dynamics_stage import __doc__ as DYNAMICS_DOC
 from planetherm.validation.report_html import Report, docstring_paragraphs
 from planetherm.validation.thermal_chain import __doc__ as CHAIN_DOC
 
-__all__ = ["write_report", "evaluate_claims", "dynamics_claims", "LOCATIONS"]
+__all__ = ["write_report", "evaluate_claims", "dynamics_claims", "claims_by_reading", "reading_dependence",
+           "LOCATIONS"]
 
 ZERO_C = 273.15
 LOCATIONS = {"sun": ("pitch", "base", "bore"), "planet": ("pitch", "base", "bore"),
@@ -53,8 +55,15 @@ def _worst_impacts(res):
     return [IMPACT_NAMES[max(int(a), int(b))] for a, b in res.impact_code]
 
 
-def evaluate_claims(case, speed_sweep, torque_sweep, dyn) -> list:
-    """A verdict for every claim of paper-claims.md, computed from this run's data."""
+def _stiffness_key(reading: str) -> str:
+    """The stiffness a reading hands to the dynamics: the study's coupled k_c, else k_m(E(T))."""
+    return "kc" if reading == "study" else "km_hot"
+
+
+def evaluate_claims(case, speed_sweep, torque_sweep, dyn, reading: str = "study") -> list:
+    """A verdict for every claim of paper-claims.md under one reading of :data:`READINGS`,
+    computed from this run's data. T1–T3, D1 and B1–B3 do not depend on the reading; K1–K2 use
+    the reading's stiffness, N1–N5 its bifurcation diagrams."""
     n_rpm = rad_per_s_to_rpm(speed_sweep.x)
     torque = torque_sweep.x
     out = []
@@ -71,6 +80,7 @@ def evaluate_claims(case, speed_sweep, torque_sweep, dyn) -> list:
     ref, _ = _reference_point(speed_sweep, case)
     r = ref["flank_r_ring_drive_flank"]
     order = np.argsort(-r)  # ring root (large r) → tip
+    # D1 as the study made it: its free-ring analytic model against the FE (outer wall held)
     out.append(cl.check_d1(np.abs(r[order] - r[order][0]), ref["an_dn_ring_drive_flank"][order],
                            ref["fe_dn_ring_drive_flank"][order]))
     profiles, expected, tol = {}, {}, {}
@@ -84,26 +94,69 @@ def evaluate_claims(case, speed_sweep, torque_sweep, dyn) -> list:
                             "torque": (_dj_max(torque_sweep, "sp"), _dj_max(torque_sweep, "pr"))}))
     out.append(cl.check_b3(n_rpm, {"SP": _dj_max(speed_sweep, "sp"), "PR": _dj_max(speed_sweep, "pr")},
                            torque, {"SP": _dj_max(torque_sweep, "sp"), "PR": _dj_max(torque_sweep, "pr")}))
-    out.append(cl.check_k1({"speed": (speed_sweep.scalar("kc_sp"), speed_sweep.scalar("kc_pr")),
-                            "torque": (torque_sweep.scalar("kc_sp"), torque_sweep.scalar("kc_pr"))}))
-    out.append(cl.check_k2(n_rpm, {"SP": speed_sweep.scalar("kc_sp"), "PR": speed_sweep.scalar("kc_pr")},
-                           torque, {"SP": torque_sweep.scalar("kc_sp"), "PR": torque_sweep.scalar("kc_pr")}))
-    out += dynamics_claims(dyn, "thermal")
+    k = _stiffness_key(reading)
+    out.append(cl.check_k1({"speed": (speed_sweep.scalar(f"{k}_sp"), speed_sweep.scalar(f"{k}_pr")),
+                            "torque": (torque_sweep.scalar(f"{k}_sp"), torque_sweep.scalar(f"{k}_pr"))}))
+    out.append(cl.check_k2(n_rpm, {"SP": speed_sweep.scalar(f"{k}_sp"), "PR": speed_sweep.scalar(f"{k}_pr")},
+                           torque, {"SP": torque_sweep.scalar(f"{k}_sp"), "PR": torque_sweep.scalar(f"{k}_pr")}))
+    out += dynamics_claims(dyn, reading)
     return cl.complete(out)
 
 
-def dynamics_claims(dyn, thermal: str = "thermal") -> list:
-    """N1–N5 from the bifurcation results; ``thermal`` picks the thermal system ("thermal": the
-    study's coupled stiffness, "backlash": the alternative reading)."""
+def _common(orig, therm):
+    """Indices of the original diagram's points at the thermal diagram's Ω values (same grid)."""
+    ov = np.asarray(orig.values, float)
+    idx = [int(np.argmin(np.abs(ov - v))) for v in np.asarray(therm.values, float)]
+    if not np.allclose(ov[idx], therm.values, rtol=1e-12, atol=0):
+        raise InputError("thermal Ω values", list(therm.values), "a subset of the original diagram's Ω values")
+    return np.array(idx, int)
+
+
+def _sub(res, idx):
+    """(values, motion labels, LLE, worst impact states) of ``res`` at indices ``idx``."""
+    return (np.asarray(res.values, float)[idx], [res.motion[i] for i in idx],
+            np.asarray(res.lle_per_period, float)[idx], [_worst_impacts(res)[i] for i in idx])
+
+
+def dynamics_claims(dyn, reading: str = "study") -> list:
+    """N1–N5 from the bifurcation results of one reading, original and thermal compared at the
+    same Ω (the thermal diagram's points). Where a test needs thermal data outside the Ω range the
+    thermal diagram covers (``thermal_omega = "restrict"``), the verdict is inconclusive."""
     r = dyn.results
-    om, to = r["omega_original"], r["torque_original"]
-    ot, tt = r[f"omega_{thermal}"], r[f"torque_{thermal}"]
-    return [cl.check_n1(om.values, om.motion, om.lle_per_period, LLE_CHAOS_PER_PERIOD, unit="(–)"),
-            cl.check_n2({"omega": (om.values, _worst_impacts(om), _worst_impacts(ot)),
-                         "torque": (to.values, _worst_impacts(to), _worst_impacts(tt))}),
-            cl.check_n3(om.values, om.motion, ot.motion, float(np.median(om.values))),
-            cl.check_n4(om.values, om.lle_per_period, ot.lle_per_period, LLE_CHAOS_PER_PERIOD),
-            cl.check_n5(to.values, to.motion, tt.motion, float(np.median(to.values)))]
+    om, ot = r["omega_original"], r[f"omega_{reading}"]
+    to, tt = r["torque_original"], r[f"torque_{reading}"]
+    tro, trt = r["torque_rich_original"], r[f"torque_rich_{reading}"]
+    idx = _common(om, ot)
+    x, o_lab, o_lle, o_imp = _sub(om, idx)
+    out = [cl.check_n1(ot.values, ot.motion, ot.lle_per_period, LLE_CHAOS_PER_PERIOD, unit="(–)"),
+           cl.check_n2({"omega": (x, o_imp, _worst_impacts(ot)),
+                        "torque": (to.values, _worst_impacts(to), _worst_impacts(tt)),
+                        "torque_rich": (tro.values, _worst_impacts(tro), _worst_impacts(trt))})]
+    split = float(np.median(om.values))  # the middle of the study's Ω range, whatever the thermal data cover
+    out.append(cl.check_n3(x, o_lab, ot.motion, split))
+    outside = np.ones(len(om.values), bool)
+    outside[idx] = False
+    chaotic_outside = np.asarray(om.lle_per_period, float)[outside] > LLE_CHAOS_PER_PERIOD
+    if chaotic_outside.any():
+        out.append(cl.ClaimResult("N4", cl.CLAIMS_BY_ID["N4"].claim, cl.INCONCLUSIVE,
+                                  f"the original system is chaotic at {int(chaotic_outside.sum())} Ω point(s) "
+                                  "outside the thermal data's Ω range, so its chaotic interval cannot be compared.",
+                                  {"omega_covered": [float(np.min(ot.values)), float(np.max(ot.values))]}))
+    else:
+        out.append(cl.check_n4(x, o_lle, ot.lle_per_period, LLE_CHAOS_PER_PERIOD))
+    out.append(cl.check_n5(to.values, to.motion, tt.motion, float(np.median(to.values))))
+    return out
+
+
+def claims_by_reading(case, speed_sweep, torque_sweep, dyn) -> dict:
+    """{reading: [ClaimResult × 14]} for every reading of :data:`READINGS`."""
+    return {rd: evaluate_claims(case, speed_sweep, torque_sweep, dyn, rd) for rd in READINGS}
+
+
+def reading_dependence(by_reading: dict) -> dict:
+    """{claim id: True if its verdict differs between the readings}."""
+    ids = [c.id for c in cl.CLAIMS]
+    return {cid: len({by_reading[rd][i].verdict for rd in by_reading}) > 1 for i, cid in enumerate(ids)}
 
 
 def _figures(case, speed_sweep, torque_sweep, dyn, figdir) -> dict:
@@ -167,6 +220,27 @@ def _figures(case, speed_sweep, torque_sweep, dyn, figdir) -> dict:
     return f
 
 
+def _mapping_text(dyn) -> str:
+    if dyn.thermal_omega == "extend":
+        ext = ", ".join(f"{v:.0f}" for v in dyn.extension_rpm) or "none needed"
+        return ("extend: thermal data computed up to the speed of Ω_max at the speed sweep's torque "
+                f"(added sun speeds, rpm: {ext}); no Ω uses data beyond the computed speeds")
+    return "restrict: thermal diagrams only over the Ω of the computed speeds; claims needing more are inconclusive"
+
+
+def _labelled_points(speed_sweep, torque_sweep):
+    out = [(f"{n:.0f} rpm", p) for n, p in zip(rad_per_s_to_rpm(speed_sweep.x), speed_sweep.points)]
+    return out + [(f"{t:.0f} N·m", p) for t, p in zip(torque_sweep.x, torque_sweep.points)]
+
+
+def _split_rows(speed_sweep, torque_sweep):
+    rows = []
+    for lab, p in _labelled_points(speed_sweep, torque_sweep):
+        i = len(p["s_sp"]) // 2
+        rows.append([lab] + [p[f"{k}_{sh}"][i] * 1e6 for sh in ("sp", "pr") for k in ("dj", "dj_preheat", "dj_operating")])
+    return rows
+
+
 def _regime_rows(res, unit_scale=1.0):
     rows = []
     for label, lo, hi in cl.regime_intervals(res.values, res.motion):
@@ -178,20 +252,28 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
     """Figures, claims, data summary and ``report.html`` in ``outdir``."""
     figdir = Path(outdir) / "figures"
     fig = _figures(case, speed_sweep, torque_sweep, dyn, figdir)
-    verdicts = evaluate_claims(case, speed_sweep, torque_sweep, dyn)
+    by_reading = claims_by_reading(case, speed_sweep, torque_sweep, dyn)
+    depends = reading_dependence(by_reading)
+    verdicts = by_reading["physical"]
     ref, w_ref = _reference_point(speed_sweep, case)
     n_rpm = rad_per_s_to_rpm(speed_sweep.x)
     rep = Report("planetherm — thermal–structural–dynamic analysis of a planetary set",
                  f"{case.title}; profile '{prof.name}' (size factor {prof.size_factor:g}); run time {elapsed_s:.0f} s")
     rep.section("Summary")
-    counts = {v: sum(r.verdict == v for r in verdicts) for v in ("holds", "does not hold", "inconclusive")}
+    counts = {rd: {v: sum(r.verdict == v for r in by_reading[rd]) for v in cl.VERDICTS} for rd in READINGS}
     gs = case.gearset
     rep.text(f"Reference operating conditions: condition 1 — {case.sweeps.speed_torque_n_m:.0f} N·m at "
              f"{n_rpm.min():.0f}–{n_rpm.max():.0f} rpm ({len(n_rpm)} points); condition 2 — "
              f"{rad_per_s_to_rpm(case.sweeps.torque_speed_rad_per_s):.0f} rpm at {torque_sweep.x.min():.0f}–"
              f"{torque_sweep.x.max():.0f} N·m ({len(torque_sweep.x)} points). Of the study's {len(verdicts)} claims, "
-             f"{counts['holds']} hold, {counts['does not hold']} do not hold and {counts['inconclusive']} are "
-             "inconclusive for this case (table at the end; a claim that does not hold is a finding, not a failure).")
+             + "; ".join(f"under the {READING_TITLES[rd]} reading {c['holds']} hold, {c['does not hold']} do not "
+                         f"hold and {c['inconclusive']} are inconclusive" for rd, c in counts.items())
+             + f". {sum(depends.values())} verdicts depend on the reading: "
+             + (", ".join(cid for cid, d in depends.items() if d) or "none")
+             + " (table at the end; a claim that does not hold is a finding, not a failure).",
+             "Reference state: " + case.thermal_state.describe() + ". Backlash, stiffness and thermal transmission "
+             "error use the ring held in its housing (the FE's boundary); the study's free-ring model is used only "
+             "for claim D1.")
     rep.table(["quantity", "value"], [
         ["teeth z_s / z_p / z_r, planets", f"{gs.z_sun} / {gs.z_planet} / {gs.z_ring}, {gs.n_planets}"],
         ["module, face width (mm)", f"{gs.module_m * 1e3:g}, {gs.face_width_m * 1e3:g}"],
@@ -202,8 +284,13 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
         ["largest heat-balance imbalance of the FE runs",
          f"{max(max(p[f'heat_imbalance_{g}'] for g in ('sun', 'planet', 'ring')) for sw in (speed_sweep, torque_sweep) for p in sw.points):.2e}"],
         ["analytic–FE iterations (max)", f"{int(max(speed_sweep.scalar('iterations').max(), torque_sweep.scalar('iterations').max()))}"],
-        ["natural frequency ω_n (rad/s), Ω covered by computed speeds",
+        ["natural frequency ω_n (rad/s), Ω covered by thermal data",
          f"{dyn.natural_frequency_rad_per_s:.0f}, {dyn.omega_covered[0]:.3f}–{dyn.omega_covered[1]:.3f}"],
+        ["Ω mapping of the thermal diagrams", _mapping_text(dyn)],
+        ["torque sweeps at Ω", f"{dyn.omega_torque_sweep:.4f} (condition 2's speed) and {dyn.omega_rich:.4f} "
+                               "(largest LLE of the original diagram inside the thermal data)"],
+        ["carrier / housing temperature (°C)", f"{ref['T_carrier_k'] - ZERO_C:.1f} / {ref['T_housing_k'] - ZERO_C:.1f}"
+                                               " at the reference point"],
     ], caption="Run summary")
 
     rep.section("Thermal model")
@@ -231,7 +318,13 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
     rep.section("Backlash change (Figs 8–9)")
     rep.text("Δj < 0: the normal backlash closes. Nominal (cold) normal backlash: "
              f"SP {ref['backlash_nominal_sp'] * 1e6:.1f} µm, PR {ref['backlash_nominal_pr'] * 1e6:.1f} µm. "
-             "The carrier is not grown with temperature (option ChainSettings.carrier_growth).")
+             "Reference state: " + case.thermal_state.describe() + ". Each Δj splits into its preheat part "
+             "(every body uniformly at the oil temperature, carrier and housing in their state for it) and its "
+             "operating part (frictional heating).")
+    rep.table(["operating point", ("Δj SP", "µm"), ("preheat SP", "µm"), ("operating SP", "µm"),
+               ("Δj PR", "µm"), ("preheat PR", "µm"), ("operating PR", "µm")],
+              _split_rows(speed_sweep, torque_sweep), caption="Backlash change at the middle of the path of contact and its two parts",
+              fmt="{:.3f}")
     for k in ("dj_speed_sp", "dj_speed_pr", "dj_torque_sp", "dj_torque_pr"):
         rep.figure(fig[k], "Backlash change over the position on the line of action (A → E) and the operating "
                    "variable.", svg_path=fig[k].with_suffix(".svg"))
@@ -239,6 +332,15 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
     rep.figure(fig["k_speed"], "Cycle-mean coupled stiffness 1/k_c = 1/k_m + 1/k_T (the study's reading) and the "
                "hot potential-energy mesh stiffness.", svg_path=fig["k_speed"].with_suffix(".svg"))
     rep.figure(fig["k_torque"], "The same against torque.", svg_path=fig["k_torque"].with_suffix(".svg"))
+    rep.section("Thermal transmission error")
+    rep.text("The physical reading's e_T(φ) per mesh (positive: the flanks approach), from the thermal flank "
+             "displacements along the line of action with the hot base-pitch mismatch and static load sharing.")
+    rep.table(["operating point", ("e_T peak-to-peak SP", "µm"), ("pitch mismatch SP", "µm"),
+               ("e_T peak-to-peak PR", "µm"), ("pitch mismatch PR", "µm"), "a pair separates"],
+              [[lab, p["te_pp_sp"] * 1e6, p["te_pitch_mismatch_sp"] * 1e6, p["te_pp_pr"] * 1e6,
+                p["te_pitch_mismatch_pr"] * 1e6, "yes" if p["te_separated_sp"] or p["te_separated_pr"] else "no"]
+               for lab, p in _labelled_points(speed_sweep, torque_sweep)],
+              caption="Thermal transmission error", fmt="{:.3f}")
     rep.section("Nonlinear dynamics, original against thermal (Fig. 12)")
     rep.text(*docstring_paragraphs(DYNAMICS_DOC.split("\n\n", 1)[1]))
     rep.text(f"Torque sweeps at Ω = {dyn.omega_torque_sweep:.4f}. Per point: {prof.n_transient} transient and "
@@ -264,10 +366,17 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
              f"{B1_TOLERANCE['SP']:.0%} (SP) and {B1_TOLERANCE['PR']:.0%} (PR) of the path of contact from E (the "
              f"driving gear's tip); B2, B3 use the maximum of |Δj| along the line of action; N3 and N5 split the "
              f"sweeps at their median; chaos: LLE per period > {LLE_CHAOS_PER_PERIOD}.")
-    rep.claims(verdicts)
-    rep.text("The dynamic claims again, with the alternative thermal system (thermal displacement in the hot "
-             "backlash, hot mesh stiffness k_m(E(T)) without the thermal stiffness):")
-    rep.claims(dynamics_claims(dyn, "backlash")[1:], caption="Dynamic claims under the alternative reading")
+    rows = []
+    for i, c in enumerate(cl.CLAIMS):
+        rows.append([c.id, c.claim] + [by_reading[rd][i].verdict for rd in READINGS]
+                    + ["yes" if depends[c.id] else "no"])
+    rep.table(["claim", "statement"] + [READING_TITLES[rd] for rd in READINGS] + ["depends on the reading"], rows,
+              caption="Verdicts under each reading (evidence and numbers below)")
+    rep.text("What the readings do not change: T1–T3, D1 and B1–B3 rest on the thermal chain alone; they depend "
+             "instead on the reference state (case [thermal_state]) and on the least certain inputs (case [model], "
+             "`planetherm sensitivity`).")
+    for rd in READINGS:
+        rep.claims(by_reading[rd], caption=f"Claims under the {READING_TITLES[rd]} reading")
     rep.section("Provenance")
     rep.text("The case as used is in case.toml, software versions in versions.json, the data in data/ "
              "(npz + JSON), figures in figures/ (PNG and SVG).")

@@ -14,9 +14,18 @@ of each gear's plane FE model (model.md §3–4):
 
 Where temperature changes the friction coefficient (oil viscosity at the mean flank temperature)
 and E (Hertz contact), the analytic–FE loop is iterated until the flank bulk temperatures move
-less than ``ChainSettings.tolerance_k``. Thermal strains are taken from the material's
-reference (assembly) temperature. Mechanical boundary conditions: sun and planet free (rigid
-modes removed by zero mean motion), ring ``outer`` wall fixed (as the study's ANSYS model).
+less than ``ChainSettings.tolerance_k``.
+
+Reference state (the case's ``[thermal_state]``, docs/model.md §8): every thermal strain counts
+from the assembly temperature; the carrier and the housing that holds the ring's outer wall are
+at their own temperatures (by default the oil's). Mechanical boundary conditions: sun and planet
+free (rigid modes removed by zero mean motion); the ring's ``outer`` wall held by the housing, so
+it moves with the housing's free growth α_h ΔT_h x (fixed when the housing stays at the assembly
+temperature, as the study's ANSYS "fixed support"). Backlash, thermal transmission error and
+stiffness use the same held ring (analytic annulus with that outer wall); the study's free-ring
+analytic model is kept for the FE comparison (claim D1), labelled as the study's. Each Δj is
+split into its preheat part (every gear uniformly at the oil temperature, carrier and housing in
+their reference state for that temperature) and its operating part (the frictional heating).
 """
 from __future__ import annotations
 
@@ -51,8 +60,8 @@ class ChainSettings:
     order : Lagrange order of the FE fields (1 or 2).
     friction, conversion : friction model and heat-conversion coefficient γ (analytic options).
     tolerance_k, max_iterations : analytic–FE loop on the flank bulk temperatures (K).
-    carrier_growth : grow the centre distance with the carrier at the planets' mean temperature.
     n_loa : contact positions along each line of action.
+    te_harmonics : Fourier terms of the thermal transmission error handed to the dynamics.
     """
 
     size_factor: float = 1.0
@@ -61,8 +70,8 @@ class ChainSettings:
     conversion: float = 0.95
     tolerance_k: float = 0.01
     max_iterations: int = 10
-    carrier_growth: bool = False
     n_loa: int = 41
+    te_harmonics: int = 10
 
     def __post_init__(self):
         if not self.size_factor > 0:
@@ -220,7 +229,8 @@ def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSetting
     for iteration in range(1, settings.max_iterations + 1):
         t_contact_oil = float(np.mean(list(bulk.values())))
         options = dict(friction=settings.friction, conversion=settings.conversion,
-                       oil_temperature_k=t_contact_oil, body_temperature_k=dict(bulk))
+                       oil_temperature_k=t_contact_oil, body_temperature_k=dict(bulk),
+                       friction_factor=case.model.friction_factor)
         fluxes = an.flank_heat_fluxes(gs, mats, lub, w_s, torque, n_per_segment=200, **options)
         heat = {}
         for g in GEARS:
@@ -242,6 +252,13 @@ def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSetting
 
     res: dict = {"iterations": float(iteration), "loop_change_k": history[-1],
                  "oil_temperature_k": t_contact_oil}
+    # --- the reference state: assembly, carrier and housing temperatures (K)
+    state = case.thermal_state
+    t_asm = state.assembly_temperature_k
+    t_planet = _area_mean(meshes["planet"], heat["planet"])
+    t_carrier = state.resolve("carrier", t_oil, t_planet)
+    t_housing = state.resolve("housing", t_oil, t_planet)
+    res.update(T_assembly_k=t_asm, T_carrier_k=t_carrier, T_housing_k=t_housing, T_planet_mean_k=t_planet)
     # --- temperatures (the study's Figs 4–5) and heat balance
     profiles = {}
     for g in GEARS:
@@ -254,19 +271,21 @@ def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSetting
         res[f"heat_in_{g}_w_per_m"] = float(h.balance.heat_in)
         res[f"heat_imbalance_{g}"] = float(h.balance.relative_imbalance)
         nodal = h.temperature(meshes[g].p)
-        profiles[g] = radial_profile(meshes[g], nodal - mats[g].reference_temperature_k)
+        profiles[g] = radial_profile(meshes[g], nodal - t_asm)
         res[f"dT_profile_r_{g}"], res[f"dT_profile_{g}"] = profiles[g]
         for name, (pts, _, r) in flanks[g].items():
             res[f"flank_T_{g}_{name}"] = h.temperature(pts)
     for key, q in fluxes.items():
         res[f"heat_rate_{key[0]}_{key[1]}_w"] = q.heat_rate_w()
 
-    # --- FE thermoelastic deformation and the analytic model along the loaded flanks
+    # --- FE thermoelastic deformation and the analytic models along the loaded flanks
+    eps_housing = state.housing_expansion_per_k * (t_housing - t_asm)
+    held = dict(ring_boundary="outer_fixed", housing_delta_t_k=t_housing - t_asm,
+                housing_expansion_per_k=state.housing_expansion_per_k)
     elastic = {}
     for g in GEARS:
-        fixed = ("outer",) if g == "ring" else ()
-        elastic[g] = fem.solve_thermoelastic(meshes[g], heat[g], mats[g], fixed=fixed, plane="stress",
-                                             t_ref=mats[g].reference_temperature_k)
+        fixed = (_housing_wall(eps_housing),) if g == "ring" else ()
+        elastic[g] = fem.solve_thermoelastic(meshes[g], heat[g], mats[g], fixed=fixed, plane="stress", t_ref=t_asm)
     for g in GEARS:
         rb = gear_radii(gs, g).base_m
         for name in LOADED_FLANKS[g]:
@@ -277,19 +296,25 @@ def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSetting
             res[f"flank_r_{tag}"] = r
             res[f"fe_dn_{tag}"] = elastic[g].normal_displacement(pts, normals)
             m = mats[g]
+            # the study's analytic model (ring outer face free) and, for the ring, the held ring
             d = an.tooth_thermal_deformation(gs, g, r, profiles[g], m.thermal_expansion_per_k, m.poisson_ratio)
             res[f"an_dn_{tag}"] = an.flank_normal_displacement(d, rb, g == "ring")
             if g == "ring":
                 d2 = an.tooth_thermal_deformation(gs, g, r, profiles[g], m.thermal_expansion_per_k,
-                                                  m.poisson_ratio, ring_boundary="outer_fixed")
-                res[f"an_fixed_dn_{tag}"] = an.flank_normal_displacement(d2, rb, True)
+                                                  m.poisson_ratio, **held)
+                res[f"an_held_dn_{tag}"] = an.flank_normal_displacement(d2, rb, True)
         res[f"fe_ur_{g}_tip"] = float(np.mean(elastic[g].radial_displacement(
             meshes[g].p[:, np.unique(meshes[g].facets[:, meshes[g].boundaries["tip"]])])))
         res[f"von_mises_{g}_max_pa"] = float(np.max(elastic[g].nodal_stress()["von_mises"]))
 
-    # --- flash and contact temperatures, backlash change, coupled stiffness (analytic, FE ΔT(r))
+    # --- flash and contact temperatures, backlash change, stiffness and thermal TE (analytic, FE ΔT(r))
     delta_t = {g: profiles[g] for g in GEARS}
-    carrier = float(np.mean(profiles["planet"][1])) if settings.carrier_growth else None
+    carrier = dict(carrier_delta_t_k=t_carrier - t_asm, carrier_expansion_per_k=state.carrier_expansion_per_k)
+    # preheat: every gear uniformly at the oil temperature, carrier and housing in their state for it
+    pre_dt = t_oil - t_asm
+    pre_carrier = dict(carrier_delta_t_k=state.resolve("carrier", t_oil, t_oil) - t_asm,
+                       carrier_expansion_per_k=state.carrier_expansion_per_k)
+    pre_held = dict(held, housing_delta_t_k=state.resolve("housing", t_oil, t_oil) - t_asm)
     for mesh, short in (("sun_planet", "sp"), ("planet_ring", "pr")):
         geo = mesh_geometry(gs, mesh)
         s = geo.positions(settings.n_loa)
@@ -304,12 +329,15 @@ def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSetting
         res[f"contact_T_{short}"] = 0.5 * (t1 + t2) + np.asarray(fl.flash_k)
         res[f"mu_{short}"] = np.asarray(st.friction_coefficient)
         res[f"pressure_{short}"] = np.asarray(st.peak_pressure_pa)
-        bl = an.backlash_change(gs, mesh, mats, delta_t, s_m=s, carrier_delta_t_k=carrier)
+        bl = an.backlash_change(gs, mesh, mats, delta_t, s_m=s, **carrier, **held)
+        pre = an.backlash_change(gs, mesh, mats, {g: pre_dt for g in GEARS}, s_m=s, **pre_carrier, **pre_held)
         res[f"backlash_nominal_{short}"] = float(bl.nominal_m)
         res[f"dj_{short}"] = np.asarray(bl.exact_m)
         res[f"dj_lin_{short}"] = np.asarray(bl.linearised_m)
+        res[f"dj_preheat_{short}"] = np.asarray(pre.exact_m)
+        res[f"dj_operating_{short}"] = np.asarray(bl.exact_m) - np.asarray(pre.exact_m)
         cs = an.coupled_mesh_stiffness(gs, mesh, mats, delta_t, torque, bulk_temperature_k=dict(bulk),
-                                       carrier_delta_t_k=carrier)
+                                       **carrier, **held)
         cold = an.mesh_stiffness_cycle(gs, mesh, mats)
         hot = an.mesh_stiffness_cycle(gs, mesh, mats, temperature_k=dict(bulk))
         res[f"km_cold_{short}"] = cold.mean_n_per_m
@@ -321,4 +349,26 @@ def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSetting
         res[f"k_hot_cos_{short}"], res[f"k_hot_sin_{short}"] = hot.cosine_n_per_m, hot.sine_n_per_m
         res[f"half_backlash_cold_{short}"] = cs.nominal_half_backlash_m
         res[f"half_backlash_hot_{short}"] = cs.hot_half_backlash_m
+        te = an.thermal_transmission_error(gs, mesh, mats, delta_t, torque, bulk_temperature_k=dict(bulk),
+                                           harmonics=settings.te_harmonics, **carrier, **held)
+        res[f"te_phase_{short}"] = te.phase
+        res[f"te_{short}"] = te.transmission_error_m
+        res[f"te_mean_{short}"] = te.mean_m
+        res[f"te_cos_{short}"], res[f"te_sin_{short}"] = te.cosine_m, te.sine_m
+        res[f"te_pp_{short}"] = te.peak_to_peak_m
+        res[f"te_pitch_mismatch_{short}"] = te.base_pitch_mismatch_m
+        res[f"te_separated_{short}"] = float(np.any(te.separated))
     return res
+
+
+def _area_mean(mesh, heat) -> float:
+    """Area-weighted mean temperature of a body (K), one-point rule on every triangle."""
+    x = mesh.p[:, mesh.t]
+    area = 0.5 * np.abs((x[0, 1] - x[0, 0]) * (x[1, 2] - x[1, 0]) - (x[0, 2] - x[0, 0]) * (x[1, 1] - x[1, 0]))
+    t = heat.temperature(x.mean(axis=1))
+    return float(np.sum(area * t) / np.sum(area))
+
+
+def _housing_wall(strain: float):
+    """The ring's outer wall held by a housing grown freely by ``strain`` (u = ε x on the wall)."""
+    return fem.FixedDisplacement("outer", ux=lambda x: strain * x[0], uy=lambda x: strain * x[1])

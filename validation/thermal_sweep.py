@@ -15,9 +15,10 @@ from planetherm.validation.cache import Cache
 from planetherm.validation.progress import progress
 from planetherm.validation.thermal_chain import ChainSettings, thermal_chain
 
-__all__ = ["build_meshes", "ThermalSweep", "run_thermal_sweep", "thermal_point", "CHAIN_VERSION"]
+__all__ = ["build_meshes", "ThermalSweep", "run_thermal_sweep", "run_thermal_points", "thermal_point",
+           "CHAIN_VERSION"]
 
-CHAIN_VERSION = 1  # raise when thermal_chain's results change meaning
+CHAIN_VERSION = 2  # raise when thermal_chain's results change meaning (2: reference state, held ring, TE)
 
 
 def build_meshes(gearset, size_factor: float) -> dict:
@@ -72,7 +73,7 @@ def thermal_point(case, op: OperatingPoint, settings: ChainSettings, cache: Cach
 
 def _inputs(case, op, settings) -> dict:
     return {"gearset": case.gearset, "material": case.material, "lubricant": case.lubricant,
-            "operating_point": op, "settings": settings}
+            "thermal_state": case.thermal_state, "model": case.model, "operating_point": op, "settings": settings}
 
 
 @dataclass(frozen=True)
@@ -110,9 +111,9 @@ def _chain_job(case, op, settings, cache_root):
     return thermal_point(case, op, settings, Cache(cache_root), meshes_fn)
 
 
-def run_thermal_sweep(case, settings: ChainSettings, cache: Cache, speeds_rad_per_s=None, torques_n_m=None,
-                      workers: int | None = None, scheduler=None):
-    """Both operating conditions; returns (speed sweep, torque sweep).
+def run_thermal_points(case, settings: ChainSettings, cache: Cache, ops, workers: int | None = None,
+                       scheduler=None, desc: str = "thermal chain (FE)") -> list:
+    """Chain results at the operating points ``ops`` (a list of :class:`OperatingPoint`), in order.
 
     Points not yet in ``cache`` run on ``workers`` local processes (default: one per CPU, at most
     the number of points), or on the Dask cluster at ``scheduler``; with ``workers=1`` in this
@@ -120,17 +121,12 @@ def run_thermal_sweep(case, settings: ChainSettings, cache: Cache, speeds_rad_pe
     """
     import os
 
-    sw = case.sweeps
-    speeds = sw.speed_rad_per_s if speeds_rad_per_s is None else tuple(speeds_rad_per_s)
-    torques = sw.torque_n_m if torques_n_m is None else tuple(torques_n_m)
-    jobs = [("speed", w, OperatingPoint(w, sw.speed_torque_n_m)) for w in speeds]
-    jobs += [("torque", t, OperatingPoint(sw.torque_speed_rad_per_s, t)) for t in torques]
-    unique = list(dict.fromkeys(op for _, _, op in jobs))
+    unique = list(dict.fromkeys(ops))
     done = {op: r for op in unique if (r := _cached(case, op, settings, cache)) is not None}
     todo = [op for op in unique if op not in done]
     n_workers = min(len(todo), workers or os.cpu_count() or 1) if todo else 0
     root = str(cache.root) if cache.root is not None else None
-    bar = progress(total=len(unique), initial=len(done), desc="thermal chain (FE)", unit="point")
+    bar = progress(total=len(unique), initial=len(done), desc=desc, unit="point")
     if scheduler is not None and todo:
         from dask.distributed import Client, as_completed
 
@@ -152,11 +148,20 @@ def run_thermal_sweep(case, settings: ChainSettings, cache: Cache, speeds_rad_pe
             done[op] = _chain_job(case, op, settings, root)
             bar.update(1)
     bar.close()
-    results = {"speed": [], "torque": []}
-    for kind, x, op in jobs:
-        results[kind].append((x, done[op]))
-    return tuple(ThermalSweep(kind, np.array([x for x, _ in results[kind]]),
-                              tuple(r for _, r in results[kind])) for kind in ("speed", "torque"))
+    return [done[op] for op in ops]
+
+
+def run_thermal_sweep(case, settings: ChainSettings, cache: Cache, speeds_rad_per_s=None, torques_n_m=None,
+                      workers: int | None = None, scheduler=None):
+    """Both operating conditions; returns (speed sweep, torque sweep) (see :func:`run_thermal_points`)."""
+    sw = case.sweeps
+    speeds = sw.speed_rad_per_s if speeds_rad_per_s is None else tuple(speeds_rad_per_s)
+    torques = sw.torque_n_m if torques_n_m is None else tuple(torques_n_m)
+    ops = [OperatingPoint(w, sw.speed_torque_n_m) for w in speeds]
+    ops += [OperatingPoint(sw.torque_speed_rad_per_s, t) for t in torques]
+    res = run_thermal_points(case, settings, cache, ops, workers=workers, scheduler=scheduler)
+    return (ThermalSweep("speed", np.asarray(speeds, float), tuple(res[:len(speeds)])),
+            ThermalSweep("torque", np.asarray(torques, float), tuple(res[len(speeds):])))
 
 
 def _cached(case, op, settings, cache):

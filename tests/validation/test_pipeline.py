@@ -20,8 +20,10 @@ def test_every_artifact_exists(quick_run):
     for name in ("report.html", "case.toml", "versions.json", "data/thermal_speed.npz",
                  "data/thermal_torque.npz", "data/run.json"):
         assert (quick_run / name).is_file(), name
-    for sweep in ("omega_original", "omega_thermal", "omega_backlash", "torque_original", "torque_thermal",
-                  "torque_backlash"):
+    from planetherm.validation.dynamics_stage import SYSTEM_TITLES
+
+    assert len(SYSTEM_TITLES) == 12  # Ω, torque at condition 2's Ω, torque at the rich Ω; original + 3 readings
+    for sweep in SYSTEM_TITLES:
         assert (quick_run / "data" / f"bifurcation_{sweep}.npz").is_file()
         assert (quick_run / "figures" / f"bifurcation_{sweep}.png").is_file()
     pngs = list((quick_run / "figures").glob("*.png"))
@@ -46,8 +48,8 @@ def test_claims_table_has_a_verdict_per_claim(quick_run):
     for c in CLAIMS:
         assert f">{c.id}<" in text
     n_verdicts = sum(text.count(f'class="verdict {k}"') for k in ("holds", "fails", "inconclusive"))
-    # the claims table, plus N2–N5 again under the alternative thermal reading
-    assert n_verdicts == len(CLAIMS) + 4
+    # one claims table with evidence per reading (study, backlash, physical)
+    assert n_verdicts == 3 * len(CLAIMS)
 
 
 def test_rerun_resumes_from_cache(quick_run):
@@ -55,8 +57,9 @@ def test_rerun_resumes_from_cache(quick_run):
     stamp = {p: p.stat().st_mtime_ns for p in (quick_run / "cache" / "thermal_chain").glob("*.json")}
     assert main(["run", "--quick", "-o", str(quick_run), "--workers", "2"]) == 0
     again = {p: p.stat().st_mtime_ns for p in (quick_run / "cache" / "thermal_chain").glob("*.json")}
-    # 3 speeds + 3 torques, the 5000 rpm / 100 N·m point shared by both conditions
-    assert stamp == again and len(stamp) == 5
+    # 3 speeds + 3 torques (the 5000 rpm / 100 N·m point shared by both conditions), 5 speeds that
+    # extend the thermal data to Ω_max = 2 (20000 rpm · 1.3^k up to 60920 rpm), 3 torques at the rich Ω
+    assert stamp == again and len(stamp) == 5 + 5 + 3
     assert json.loads((quick_run / "data" / "run.json").read_text())["profile"]["name"] == "quick"
 
 
@@ -98,6 +101,6 @@ def test_quick_run_on_a_dask_cluster_matches_local_processes(tmp_path, quick_run
         with np.load(quick_run / "data" / f"{name}.npz") as a, np.load(tmp_path / "data" / f"{name}.npz") as b:
             for key in ("T_sun_pitch", "dj_sp", "kc_pr"):
                 assert np.array_equal(a[key], b[key])
-    with np.load(quick_run / "data" / "bifurcation_omega_thermal.npz") as a, \
-            np.load(tmp_path / "data" / "bifurcation_omega_thermal.npz") as b:
+    with np.load(quick_run / "data" / "bifurcation_omega_physical.npz") as a, \
+            np.load(tmp_path / "data" / "bifurcation_omega_physical.npz") as b:
         assert np.array_equal(a["lle"], b["lle"]) and np.array_equal(a["strobe"], b["strobe"])

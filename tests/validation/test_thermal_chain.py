@@ -52,7 +52,7 @@ def test_fe_and_analytic_deformation_agree_on_external_gears(result):
         fe, anl = result[f"fe_dn_{tag}"], result[f"an_dn_{tag}"]
         assert np.max(np.abs(fe - anl)) < 0.05 * np.max(np.abs(fe))
     # ring with the outer wall fixed in both models: within 15 %
-    fe, anl = result["fe_dn_ring_drive_flank"], result["an_fixed_dn_ring_drive_flank"]
+    fe, anl = result["fe_dn_ring_drive_flank"], result["an_held_dn_ring_drive_flank"]
     assert np.max(np.abs(fe - anl)) < 0.15 * np.max(np.abs(fe))
 
 
