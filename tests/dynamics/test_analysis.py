@@ -78,3 +78,18 @@ def test_impact_states():
     s = impact_state(3.0 * np.sin(2 * np.pi * t), b)
     assert s.state == "double-sided" and s.back_contact > 0
     assert s.contact + s.separation + s.back_contact == pytest.approx(1.0)
+
+
+def test_backlash_shift_without_back_contact_keeps_the_impact_state():
+    # a pure backlash shift moves δ and b together (the motion of δ − b is the same); with no back
+    # contact the state depends only on min δ − b against the fixed grazing band (model.md §9)
+    t = np.linspace(0, 1, 2001)
+    for base in (3.0, 2.01, 1.6):  # none, tangential, single-sided at b = 1
+        d = base + 1.0 * np.sin(2 * np.pi * t)
+        for shift in (0.05, 0.3, 1.0):
+            a, b = impact_state(d, 1.0), impact_state(d + shift, 1.0 + shift)
+            assert a.state == b.state and a.state != "double-sided"
+    # a band proportional to b would relabel: grazing within 0.02 b at b = 1 but not at b = 3
+    d = 2.015 + np.sin(2 * np.pi * t)
+    assert impact_state(d, 1.0).state == "tangential"
+    assert impact_state(d + 2.0, 3.0).state == "tangential"

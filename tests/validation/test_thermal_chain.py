@@ -72,3 +72,33 @@ def test_uniform_temperature_limit_backlash(case):
         expect = hot.nominal_m * alpha * dT + sign * 2 * np.sin(g.operating_pressure_angle_rad) * alpha * dT * g.centre_distance_m
         assert np.allclose(cold.linearised_m, expect, rtol=1e-6)
         assert np.allclose(cold.exact_m, expect, rtol=5e-3)
+
+
+def test_reference_state_defaults_and_preheat_split(result, case):
+    # defaults: carrier and housing at the oil temperature; strains from the 20 °C assembly state.
+    # Preheat = every body, carrier and housing uniformly at the oil temperature: Δj = j α ΔT
+    # (model.md §8) with ΔT = 70 − 20 K; the operating part is the rest.
+    t_oil, t_asm = case.lubricant.inlet_temperature_k, case.thermal_state.assembly_temperature_k
+    assert result["T_carrier_k"] == t_oil and result["T_housing_k"] == t_oil and result["T_assembly_k"] == t_asm
+    alpha = case.material.thermal_expansion_per_k
+    for sh in ("sp", "pr"):
+        j = result[f"backlash_nominal_{sh}"]
+        assert np.allclose(result[f"dj_preheat_{sh}"], j * alpha * (t_oil - t_asm), rtol=1e-6)
+        assert np.allclose(result[f"dj_preheat_{sh}"] + result[f"dj_operating_{sh}"], result[f"dj_{sh}"], rtol=1e-12)
+
+
+def test_held_ring_at_the_housing_temperature_is_stress_free(case, coarse):
+    # ring and housing 50 K above assembly, same α: the wall moves with the free growth, so the
+    # ring expands freely, u = α ΔT x and zero stress (model.md §6 patch); a cold housing instead
+    # clamps it at about E α ΔT (≈ 119 MPa here)
+    from planetherm import fem
+    from planetherm.validation.thermal_chain import _housing_wall
+
+    mat = case.material
+    t_asm, dt = case.thermal_state.assembly_temperature_k, 50.0
+    scale = mat.youngs_modulus_pa * mat.thermal_expansion_per_k * dt
+    warm = fem.solve_thermoelastic(coarse["ring"], t_asm + dt, mat, fixed=(_housing_wall(mat.thermal_expansion_per_k * dt),),
+                                   t_ref=t_asm, solver="direct")
+    assert np.max(warm.nodal_stress()["von_mises"]) < 1e-6 * scale
+    cold = fem.solve_thermoelastic(coarse["ring"], t_asm + dt, mat, fixed=("outer",), t_ref=t_asm, solver="direct")
+    assert np.max(cold.nodal_stress()["von_mises"]) > 0.3 * scale

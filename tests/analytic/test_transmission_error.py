@@ -1,0 +1,78 @@
+"""Thermal transmission error, the held ring and the reference state (docs/model.md §8)."""
+import numpy as np
+import pytest
+
+from planetherm import analytic as an
+from planetherm.geometry import mesh_geometry
+
+GEARS = ("sun", "planet", "ring")
+
+
+@pytest.mark.parametrize("mesh", ["sun_planet", "planet_ring"])
+def test_equal_uniform_rise_everywhere_gives_no_te_and_j_alpha_dt(case, materials, mesh):
+    # every body, the carrier and the housing 40 K above assembly: a homothety of the whole set.
+    # Closed forms (model.md §8): Δj = j α ΔT; every pair's approach e_j = ε(ρ1 ± ρ2) ∓ ε a' sin α_w = 0
+    dt = 40.0
+    alpha = materials["sun"].thermal_expansion_per_k
+    held = dict(ring_boundary="outer_fixed", housing_delta_t_k=dt, housing_expansion_per_k=alpha,
+                carrier_delta_t_k=dt, carrier_expansion_per_k=alpha)
+    uniform = {g: dt for g in GEARS}
+    bl = an.backlash_change(case.gearset, mesh, materials, uniform, **held)
+    assert np.allclose(bl.exact_m, bl.nominal_m * alpha * dt, rtol=1e-9)
+    te = an.thermal_transmission_error(case.gearset, mesh, materials, uniform, 100.0, **held)
+    # round-off only: below 1e-6 of the base-pitch growth ε p_b (2.7e-9 m; measured ~5e-18 m)
+    growth = alpha * dt * mesh_geometry(case.gearset, mesh).base_pitch_m
+    assert np.max(np.abs(te.transmission_error_m)) < 1e-6 * growth
+    assert not te.separated.any()
+
+
+def test_uniform_sun_against_cold_planet_te_is_the_pitch_mismatch_sawtooth(case, materials):
+    # Sun homothetic by ε = α ΔT, planet and carrier cold: each pair's approach is e_j = ε s_j
+    # (δ_n = ερ, model.md §7), so successive pairs differ by the base-pitch mismatch Δp_b = ε p_b.
+    # Equal shares, every pair loaded (1 < ε_α < 2): e_T = ε(s_A + (φ + ½)p_b) in double contact,
+    # ε(s_A + φ p_b) in single contact; peak-to-peak Δp_b · max(ε_α − 1, 2 − ε_α) (derived in
+    # analytic/transmission_error.py). Sampling φ on n points misses each extremum by at most one
+    # step of the ramp, Δp_b/n: tolerance 2Δp_b/n.
+    dt, n = 1.0, 4000
+    g = mesh_geometry(case.gearset, "sun_planet")
+    dp = materials["sun"].thermal_expansion_per_k * dt * g.base_pitch_m
+    te = an.thermal_transmission_error(case.gearset, "sun_planet", materials, {"sun": dt, "planet": 0.0, "ring": 0.0},
+                                       100.0, load_sharing="equal", n_phase=n)
+    eps_a = g.contact_ratio
+    assert 1 < eps_a < 2
+    assert te.peak_to_peak_m == pytest.approx(dp * max(eps_a - 1, 2 - eps_a), abs=2 * dp / n)
+    assert te.base_pitch_mismatch_m == pytest.approx(dp, rel=1e-9)
+    # with the potential-energy pair stiffness the load sharing is weighted, the mismatch the same
+    te_k = an.thermal_transmission_error(case.gearset, "sun_planet", materials,
+                                         {"sun": dt, "planet": 0.0, "ring": 0.0}, 100.0)
+    assert te_k.base_pitch_mismatch_m == pytest.approx(dp, rel=1e-9)
+    assert 0 < te_k.peak_to_peak_m < dp
+
+
+def test_static_load_sharing_separates_a_pair_whose_mismatch_exceeds_its_share():
+    # two pairs k = 1, approaches 0 and -3 (a 3-unit gap on pair 2), F = 2: pair 2 stays open
+    # (x = 2 from pair 1 alone, x + e_2 = -1 < 0); with F = 5 both carry load: x = (5 + 3)/2 = 4
+    k = np.array([[1.0, 1.0], [1.0, 1.0]])
+    e = np.array([[0.0, 0.0], [-3.0, -3.0]])
+    assert np.allclose(an.static_load_sharing(k, e, np.array([2.0, 5.0])), [2.0, 4.0])
+
+
+def test_annulus_with_outer_wall_moved_by_the_housing():
+    # uniform ΔT of rim and housing (same α): u = α ΔT r, i.e. no stress (model.md §6 limiting case)
+    r = np.linspace(0.09, 0.11, 7)
+    u = an.annulus_radial_displacement(r, 30.0, 0.09, 0.11, 1.15e-5, 0.3, "outer_fixed",
+                                       outer_displacement_m=1.15e-5 * 30.0 * 0.11)
+    assert np.allclose(u, 1.15e-5 * 30.0 * r, rtol=1e-12)
+    # cold housing (u(b) = 0): the toothed inner radius shrinks (model.md §6)
+    u0 = an.annulus_radial_displacement(r, 30.0, 0.09, 0.11, 1.15e-5, 0.3, "outer_fixed")
+    assert u0[0] < 0 and u0[-1] == pytest.approx(0.0, abs=1e-15)
+
+
+def test_planet_ring_backlash_sign_follows_the_ring_boundary(case, materials):
+    # ring 20 K above a housing at the assembly temperature: the held ring's teeth move inward
+    # (closing the planet–ring backlash), the free ring's outward (opening it): the free-ring model
+    # gives the opposite sign of Δj_PR
+    dt = {"sun": 0.0, "planet": 0.0, "ring": 20.0}
+    held = an.backlash_change(case.gearset, "planet_ring", materials, dt, ring_boundary="outer_fixed")
+    free = an.backlash_change(case.gearset, "planet_ring", materials, dt, ring_boundary="free")
+    assert np.all(held.exact_m < 0) and np.all(free.exact_m > 0)

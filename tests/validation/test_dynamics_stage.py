@@ -1,0 +1,98 @@
+"""The dynamics stage's wiring: readings, Ω mapping without clamping, equal-heating limit."""
+import dataclasses
+
+import numpy as np
+import pytest
+
+import planetherm
+from planetherm import analytic as an
+from planetherm.case import rpm_to_rad_per_s
+from planetherm.dynamics import PlanetarySweep, steady_response
+from planetherm.errors import InputError
+from planetherm.validation.dynamics_stage import (READINGS, ThermalSweepFactory, extension_speeds,
+                                                  original_parameters, thermal_tables)
+from planetherm.validation.thermal_sweep import ThermalSweep
+
+GEARS = ("sun", "planet", "ring")
+
+
+def _analytic_point(case, mats, dt, torque=100.0):
+    """The keys of a thermal-chain result the dynamics use, from the analytic models at a uniform
+    rise dt (K) of every body, carrier and housing (no FE needed for this limit)."""
+    gs, alpha = case.gearset, mats["sun"].thermal_expansion_per_k
+    held = dict(ring_boundary="outer_fixed", housing_delta_t_k=dt, housing_expansion_per_k=alpha,
+                carrier_delta_t_k=dt, carrier_expansion_per_k=alpha)
+    t = {g: case.thermal_state.assembly_temperature_k + dt for g in GEARS}
+    pt = {}
+    for mesh, sh in (("sun_planet", "sp"), ("planet_ring", "pr")):
+        cold = an.mesh_stiffness_cycle(gs, mesh, mats)
+        hot = an.mesh_stiffness_cycle(gs, mesh, mats, temperature_k=t)
+        cs = an.coupled_mesh_stiffness(gs, mesh, mats, {g: dt for g in GEARS}, torque, bulk_temperature_k=t, **held)
+        te = an.thermal_transmission_error(gs, mesh, mats, {g: dt for g in GEARS}, torque, bulk_temperature_k=t,
+                                           harmonics=10, **held)
+        pt.update({f"km_cold_{sh}": cold.mean_n_per_m, f"k_cold_cos_{sh}": cold.cosine_n_per_m,
+                   f"k_cold_sin_{sh}": cold.sine_n_per_m, f"km_hot_{sh}": hot.mean_n_per_m,
+                   f"k_hot_cos_{sh}": hot.cosine_n_per_m, f"k_hot_sin_{sh}": hot.sine_n_per_m,
+                   f"half_backlash_cold_{sh}": cs.nominal_half_backlash_m,
+                   f"half_backlash_hot_{sh}": cs.hot_half_backlash_m,
+                   f"kt_{sh}": float(np.mean(cs.thermal_stiffness_n_per_m)),
+                   f"te_cos_{sh}": te.cosine_m, f"te_sin_{sh}": te.sine_m})
+    return pt
+
+
+@pytest.fixture(scope="module")
+def limit():
+    # E independent of T (k_E = 0) so that a uniform rise changes nothing but the size of the set
+    case = planetherm.load_case()
+    case = dataclasses.replace(case, material=dataclasses.replace(case.material, youngs_modulus_temp_coef_per_k=0.0))
+    mats = an.case_materials(case)
+    dt = 50.0
+    pt = _analytic_point(case, mats, dt)
+    speeds = (rpm_to_rad_per_s(1000.0), rpm_to_rad_per_s(60000.0))
+    sweep = ThermalSweep("speed", np.array(speeds), (pt, pt))
+    base = original_parameters(case, pt, 100.0)
+    return case, mats, dt, base, sweep
+
+
+def test_equal_uniform_heating_physical_system_is_the_original_scaled(limit):
+    # model.md §8: a uniform rise ΔT of everything is a homothety: e_T ≡ 0, b → b(1 + αΔT), same k.
+    # The physical system must then move exactly as the original one with its backlash scaled.
+    case, mats, dt, base, sweep = limit
+    alpha = mats["sun"].thermal_expansion_per_k
+    fac = ThermalSweepFactory(base, "omega", tuple(sweep.x), thermal_tables(sweep), "physical")
+    scaled = dataclasses.replace(base, sun_planet=dataclasses.replace(
+        base.sun_planet, half_backlash_m=base.sun_planet.half_backlash_m * (1 + alpha * dt)),
+        planet_ring=dataclasses.replace(base.planet_ring, half_backlash_m=base.planet_ring.half_backlash_m * (1 + alpha * dt)))
+    omega = 0.3
+    a = steady_response(fac(omega), n_transient=150, n_record=20)
+    b = steady_response(PlanetarySweep(scaled, "omega")(omega), n_transient=150, n_record=20)
+    # the TE Fourier terms of the thermal system are round-off (~1e-18 m against b_c ~ 5e-5 m)
+    assert np.allclose(a.strobe, b.strobe, rtol=1e-7, atol=1e-9)
+    assert a.lle_per_period == pytest.approx(b.lle_per_period, abs=1e-6)
+    assert a.motion.label == b.motion.label
+
+
+def test_thermal_factories_never_clamp(limit):
+    case, mats, dt, base, sweep = limit
+    for reading in READINGS:
+        fac = ThermalSweepFactory(base, "omega", tuple(sweep.x), thermal_tables(sweep), reading)
+        inside = base.omega_from_sun_speed(rpm_to_rad_per_s(30000.0))
+        fac.parameters(inside)
+        for outside in (base.omega_from_sun_speed(rpm_to_rad_per_s(900.0)),
+                        base.omega_from_sun_speed(rpm_to_rad_per_s(61000.0))):
+            with pytest.raises(InputError, match="never held beyond"):
+                fac.parameters(outside)
+
+
+def test_extension_speeds_cover_the_omega_range(limit):
+    case, mats, dt, base, sweep = limit
+    speeds = np.array(case.sweeps.speed_rad_per_s)
+    ext = extension_speeds(base, speeds, 0.01, 2.0)
+    allw = np.sort(np.concatenate([speeds, ext]))
+    # Ω = ω_m/ω_n with ω_m = z_r ω_s/(1 + z_r/z_s) (model.md §1): the grid reaches both Ω limits
+    w_n = base.natural_frequency_rad_per_s
+    omega = allw * case.gearset.z_ring / (1 + case.gearset.z_ring / case.gearset.z_sun) / w_n
+    assert omega[0] == pytest.approx(0.01, rel=1e-12) and omega[-1] == pytest.approx(2.0, rel=1e-12)
+    # the added speeds step geometrically by at most 1.3 beyond each end of the case's grid
+    for part in (allw[allw >= speeds.max()], allw[allw <= speeds.min()]):
+        assert part.size >= 2 and np.all(part[1:] / part[:-1] <= 1.3 * (1 + 1e-12))
