@@ -102,6 +102,22 @@ def cmd_run(args) -> int:
     return 0
 
 
+def cmd_sensitivity(args) -> int:
+    from planetherm.validation.sensitivity import INPUTS, verdict_sensitivity
+
+    case = _case(args)
+    inputs = None if args.inputs is None else [i.strip() for i in args.inputs.split(",")]
+    for name in inputs or ():
+        if name not in INPUTS:
+            raise InputError("--inputs", name, "names among " + ", ".join(INPUTS))
+    out = verdict_sensitivity(case, Path(args.output), inputs=inputs, workers=args.workers)
+    for v in out["variants"]:
+        flips = "; ".join(f"{c} [{rd}] {a} -> {b}" for rd, c, a, b in v["flips"]) or "no verdict flips"
+        print(f"{v['input']} ({v['end']}): {flips}")
+    print(f"results: {Path(args.output) / 'sensitivity.json'}")
+    return 0
+
+
 def cmd_compare(args) -> int:
     from planetherm.validation.compare import run_compare
 
@@ -152,6 +168,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_dynamics_arguments(sp)
     sp.set_defaults(func=cmd_dynamics)
+    sp = add("sensitivity", cmd_sensitivity, "verdict of every claim under every reading at both ends of each "
+             "uncertain input (reduced profile; resumable)")
+    sp.add_argument("-o", "--output", default="planetherm-run", help="output folder (a run folder: its report "
+                    "then lists the flips)")
+    sp.add_argument("--inputs", default=None, help="comma-separated input names (default: all)")
+    sp.add_argument("--workers", type=int, default=None, help="local worker processes (default: CPU count)")
     sp = add("compare", cmd_compare, "FE against analytic thermal deformation along the meshing line")
     sp.add_argument("--size-factor", type=float, default=1.0)
     sp.add_argument("-o", "--output", default="planetherm-compare")

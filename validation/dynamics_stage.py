@@ -248,12 +248,13 @@ def _torque_base(case, base, sweep, omega):
 
 
 def run_dynamics_stage(case, prof, speed_sweep, torque_sweep, outdir: Path, cache, thermal_points,
-                       scheduler=None, workers=None) -> DynamicsStage:
+                       scheduler=None, workers=None, panels: bool = True) -> DynamicsStage:
     """Bifurcation diagrams with LLE over Ω and over torque (at two Ω), original and every reading,
     and Poincaré/phase/spectrum panels at the main regimes of each Ω diagram.
 
     ``thermal_points(ops)`` runs the thermal chain at a list of :class:`OperatingPoint` and
     returns the results in order (cached): it extends the thermal data where the Ω mapping needs it.
+    ``panels=False`` skips the response panels.
     """
     from planetherm.case import rad_per_s_to_rpm
     from planetherm.dynamics.plots import plot_response_panel
@@ -308,10 +309,10 @@ def run_dynamics_stage(case, prof, speed_sweep, torque_sweep, outdir: Path, cach
             run(f"{sweep_name}_{reading}", ThermalSweepFactory(tb, "torque", tuple(tsweep.x), tables, reading),
                 torques, "torque")
 
-    panels = []
+    made = []
     figdir = outdir / "figures"
     chosen = [(name, value) for name in ("omega_original",) + tuple(f"omega_{r}" for r in READINGS)
-              for value, _ in _representatives(list(results[name].values), list(results[name].motion))]
+              for value, _ in _representatives(list(results[name].values), list(results[name].motion))] if panels else []
     import matplotlib.pyplot as plt
 
     for name, value in progress(chosen, desc="response panels", unit="panel"):
@@ -323,6 +324,6 @@ def run_dynamics_stage(case, prof, speed_sweep, torque_sweep, outdir: Path, cach
         fig.savefig(png, dpi=110)
         fig.savefig(png.with_suffix(".svg"))
         plt.close(fig)
-        panels.append((png, title))
-    return DynamicsStage(results, panels, omega_t, omega_r, base.natural_frequency_rad_per_s, covered,
+        made.append((png, title))
+    return DynamicsStage(results, made, omega_t, omega_r, base.natural_frequency_rad_per_s, covered,
                          dyn.thermal_omega, tuple(rad_per_s_to_rpm(w) for w in ext), speed_sweep, rich_sweep, base)

@@ -96,8 +96,12 @@ def run_pipeline(case, outdir: Path, quick: bool = False, scheduler=None, worker
                              scheduler=scheduler, workers=workers)
     save_sweep(dyn.speed_sweep, outdir / "data" / "thermal_speed_dynamics.npz")
     save_sweep(dyn.rich_torque_sweep, outdir / "data" / "thermal_torque_rich.npz")
+    from planetherm.validation.sensitivity import reference_point_sensitivity
+
+    sens = reference_point_sensitivity(case, prof.chain_settings(), cache, lambda c, ops: run_thermal_points(
+        c, prof.chain_settings(), cache, ops, workers=workers, scheduler=scheduler, desc="sensitivity (FE)"))
     elapsed = time.perf_counter() - t_start
-    report = write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir, elapsed)
+    report = write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir, elapsed, sensitivity=sens)
     (outdir / "data" / "run.json").write_text(json.dumps(
         {"profile": asdict(prof), "elapsed_s": elapsed, "report": report.name}, indent=2))
     return report

@@ -220,6 +220,31 @@ def _figures(case, speed_sweep, torque_sweep, dyn, figdir) -> dict:
     return f
 
 
+def _sensitivity_section(rep, sens, outdir: Path) -> None:
+    import json
+
+    from planetherm.validation.sensitivity import INPUTS, OUTPUTS, tornado_figure
+
+    rep.section("Sensitivity to the least certain inputs")
+    png = tornado_figure(sens, outdir / "figures")
+    rep.figure(png, "Change of the reference point's results at each end of each input's range (one at a time).",
+               svg_path=png.with_suffix(".svg"))
+    rep.table(["input", "end"] + [(k, OUTPUTS[k][0]) for k in OUTPUTS], sens.rows(),
+              caption="Reference point: change against the case as given", fmt="{:+.3g}")
+    rep.table(["input", "range", "source"], [[k, " / ".join(v[3]), v[4]] for k, v in INPUTS.items()],
+              caption="Inputs and their ranges")
+    path = outdir / "sensitivity.json"
+    if path.is_file():
+        data = json.loads(path.read_text())
+        rows = [[v["input"], v["end"], "; ".join(f"{c} ({READING_TITLES.get(rd, rd)}): {a} → {b}"
+                                                 for rd, c, a, b in v["flips"]) or "none"] for v in data["variants"]]
+        rep.table(["input", "end", "verdicts that flip"], rows,
+                  caption=f"Verdict flips from `planetherm sensitivity` (profile '{data['profile']['name']}')")
+    else:
+        rep.text("Which verdicts flip within these ranges: run `planetherm sensitivity -o <this folder>`; its "
+                 "table then appears here on the next run.")
+
+
 def _mapping_text(dyn) -> str:
     if dyn.thermal_omega == "extend":
         ext = ", ".join(f"{v:.0f}" for v in dyn.extension_rpm) or "none needed"
@@ -248,8 +273,11 @@ def _regime_rows(res, unit_scale=1.0):
     return rows
 
 
-def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elapsed_s: float) -> Path:
-    """Figures, claims, data summary and ``report.html`` in ``outdir``."""
+def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elapsed_s: float,
+                 sensitivity=None) -> Path:
+    """Figures, claims, data summary and ``report.html`` in ``outdir``; ``sensitivity`` a
+    :class:`~planetherm.validation.sensitivity.ReferenceSensitivity` (and ``outdir``/sensitivity.json
+    of ``planetherm sensitivity``, if there) adds the sensitivity section."""
     figdir = Path(outdir) / "figures"
     fig = _figures(case, speed_sweep, torque_sweep, dyn, figdir)
     by_reading = claims_by_reading(case, speed_sweep, torque_sweep, dyn)
@@ -377,6 +405,8 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
              "`planetherm sensitivity`).")
     for rd in READINGS:
         rep.claims(by_reading[rd], caption=f"Claims under the {READING_TITLES[rd]} reading")
+    if sensitivity is not None:
+        _sensitivity_section(rep, sensitivity, Path(outdir))
     rep.section("Provenance")
     rep.text("The case as used is in case.toml, software versions in versions.json, the data in data/ "
              "(npz + JSON), figures in figures/ (PNG and SVG).")

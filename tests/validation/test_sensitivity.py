@@ -1,0 +1,76 @@
+"""The sensitivity options reach the models with their documented closed forms."""
+import dataclasses
+
+import numpy as np
+import pytest
+
+import planetherm
+from planetherm import analytic as an
+from planetherm.validation.sensitivity import INPUTS, variants
+
+
+@pytest.fixture(scope="module")
+def case():
+    return planetherm.load_case()
+
+
+def test_every_input_has_two_ends_and_applies(case):
+    vs = variants(case)
+    # both ends of the five numeric inputs; one alternative for the two choices whose other end is
+    # the reference case's own (volume-weighted mist, pitch-radius length)
+    assert {v.input for v in vs} == set(INPUTS) and len(vs) == 2 * len(INPUTS) - 2
+    for v in vs:
+        assert getattr(getattr(v.apply(case), v.section), v.key) == v.value
+
+
+def test_convection_factor_and_flank_length(case):
+    w = case.operating_point.sun_speed_rad_per_s
+    h0 = an.case_flank_htc(case, "sun", sun_speed_rad_per_s=w)
+    twice = dataclasses.replace(case, model=dataclasses.replace(case.model, convection_factor=2.0))
+    assert an.case_flank_htc(twice, "sun", sun_speed_rad_per_s=w) == pytest.approx(2 * h0, rel=1e-12)
+    assert an.case_end_face_htc(twice, "sun", 0.02, w) == pytest.approx(2 * an.case_end_face_htc(case, "sun", 0.02, w),
+                                                                         rel=1e-12)
+    # Handschuh h = 0.228 Re^0.731 Pr^(1/3) k/L with Re = uL/ν: h ∝ L^(0.731 − 1) at fixed u
+    depth = dataclasses.replace(case, model=dataclasses.replace(case.model, flank_length_scale="tooth_depth"))
+    gs = case.gearset
+    ratio = (2.25 * gs.module_m) / (0.5 * gs.module_m * gs.z_sun)
+    assert an.case_flank_htc(depth, "sun", sun_speed_rad_per_s=w) == pytest.approx(h0 * ratio ** -0.269, rel=1e-12)
+
+
+def test_dilute_mist_rule_is_einstein_and_maxwell():
+    oil = an.FluidProperties("oil", 343.15, 860.0, 0.02, 2000.0, 0.13)
+    air = an.air_properties(343.15)
+    phi = 0.01
+    m = an.mist_properties(oil, air, phi, rule="dilute")
+    assert m.dynamic_viscosity_pa_s == pytest.approx(air.dynamic_viscosity_pa_s * 1.025, rel=1e-12)  # Einstein 1906
+    ka, ko = air.conductivity_w_per_m_k, 0.13
+    maxwell = ka * (ko + 2 * ka + 2 * phi * (ko - ka)) / (ko + 2 * ka - phi * (ko - ka))  # Maxwell 1873
+    assert m.conductivity_w_per_m_k == pytest.approx(maxwell, rel=1e-12)
+    vol = an.mist_properties(oil, air, phi, rule="volume")
+    assert vol.dynamic_viscosity_pa_s == pytest.approx(phi * 0.02 + (1 - phi) * air.dynamic_viscosity_pa_s, rel=1e-12)
+
+
+def test_friction_factor_scales_the_heat_input(case):
+    # q = γ μ p v_s (model.md §3) is linear in μ at fixed temperatures: heat rate × 1.3 exactly
+    mats = an.case_materials(case)
+    w, t = case.operating_point.sun_speed_rad_per_s, 100.0
+    q0 = an.flank_heat_fluxes(case.gearset, mats, case.lubricant, w, t, n_per_segment=50)
+    q1 = an.flank_heat_fluxes(case.gearset, mats, case.lubricant, w, t, n_per_segment=50, friction_factor=1.3)
+    for key in q0:
+        assert q1[key].heat_rate_w() == pytest.approx(1.3 * q0[key].heat_rate_w(), rel=1e-12)
+
+
+@pytest.mark.slow
+def test_verdict_sensitivity_lists_exactly_the_changed_verdicts(case, tmp_path):
+    from planetherm.validation.pipeline import PROFILES
+    from planetherm.validation.sensitivity import verdict_sensitivity
+
+    out = verdict_sensitivity(case, tmp_path, profile=PROFILES["quick"], inputs=["damping ratio"], workers=2)
+    assert [v["end"] for v in out["variants"]] == ["ζ 0.025", "ζ 0.10"]
+    for v in out["variants"]:
+        changed = sorted([rd, c, out["base"][rd][c], v["verdicts"][rd][c]] for rd in out["base"] for c in out["base"][rd]
+                         if v["verdicts"][rd][c] != out["base"][rd][c])
+        assert sorted(v["flips"]) == changed
+        # damping enters the dynamics only: the thermal claims cannot flip
+        assert not [f for f in v["flips"] if f[1][0] in "TDBK"]
+    assert (tmp_path / "sensitivity.json").is_file()
