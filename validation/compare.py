@@ -3,9 +3,11 @@
 At one operating point (default: the case's, 5000 rpm and 100 N·m for the reference case) the
 thermal chain gives, on each loaded flank from root to tip, the flank-normal thermal
 displacement from the scikit-fem thermoelastic solution and from the analytic model of
-model.md §7 fed with the FE's radial temperature profile. The ring's analytic model has a free
-outer face (the study's model); the FE holds the outer wall, as the study's ANSYS run did, and
-the analytic outer-fixed variant is shown beside it.
+model.md §7 fed with the FE's radial temperature profile. The ring's FE model holds the outer wall
+in the housing (at the case's housing temperature, [thermal_state]), as the study's ANSYS run did.
+Two analytic ring models are shown: the study's, with a free outer face (claim D1 is judged on it,
+as the study did), and the ring held by its housing — the model that backlash, stiffness and the
+thermal transmission error use.
 """
 from __future__ import annotations
 
@@ -25,7 +27,7 @@ __all__ = ["deformation_rows", "deformation_panels", "run_compare", "FLANK_TITLE
 FLANK_TITLES = {("sun", "drive_flank"): "sun (planet side)",
                 ("planet", "drive_flank"): "planet, sun-side flank",
                 ("planet", "coast_flank"): "planet, ring-side flank",
-                ("ring", "drive_flank"): "ring"}
+                ("ring", "drive_flank"): "ring (analytic: the study's free ring)"}
 
 HEADERS = ["flank", ("FE max", "µm"), ("analytic max", "µm"), ("max |difference|", "µm"),
            ("mean |difference|", "µm"), ("max relative difference", "%"), ("mean relative difference", "%"),
@@ -58,7 +60,7 @@ def deformation_rows(res: dict) -> list[list]:
         if g == "ring":
             an_fixed = _root_to_tip(g, res[f"flank_r_{tag}"], res[f"an_held_dn_{tag}"])[1]
             d2 = an_fixed - fe
-            rows.append(["ring (analytic with outer wall fixed)", fe.max() * 1e6, an_fixed.max() * 1e6,
+            rows.append(["ring (analytic: held by the housing)", fe.max() * 1e6, an_fixed.max() * 1e6,
                          np.max(np.abs(d2)) * 1e6, np.mean(np.abs(d2)) * 1e6,
                          100 * np.max(np.abs(d2)) / scale, 100 * np.mean(np.abs(d2)) / scale, "–",
                          "yes" if np.all(d2 >= 0) else f"no ({100 * np.mean(d2 >= 0):.0f} % of points)"])

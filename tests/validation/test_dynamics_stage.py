@@ -96,3 +96,27 @@ def test_extension_speeds_cover_the_omega_range(limit):
     # the added speeds step geometrically by at most 1.3 beyond each end of the case's grid
     for part in (allw[allw >= speeds.max()], allw[allw <= speeds.min()]):
         assert part.size >= 2 and np.all(part[1:] / part[:-1] <= 1.3 * (1 + 1e-12))
+
+
+def test_backlash_shift_does_not_relabel_the_planetary_motion():
+    # Ω = 0.4 of the reference set with the run's [dynamics] (5 µm TE): period-1, the SP mesh grazing,
+    # the PR mesh single-sided, no back contact. Opening both backlashes by 20 % with the scales
+    # (k̄, b_c) fixed shifts every δ by the change of b and leaves δ − b, hence the motion, the same
+    # (the coordinates absorb a constant, model.md §9): the impact states may not change.
+    from planetherm.dynamics import planetary_system
+
+    case = planetherm.load_case()
+    mats = an.case_materials(case)
+    base = dataclasses.replace(original_parameters(case, _analytic_point(case, mats, 0.0), 100.0), omega=0.4)
+    wide = dataclasses.replace(base, **{m: dataclasses.replace(getattr(base, m), half_backlash_m=1.2 * getattr(base, m).half_backlash_m)
+                                        for m in ("sun_planet", "planet_ring")})
+    a = steady_response(planetary_system(base), n_transient=200, n_record=30)
+    b = steady_response(planetary_system(wide), n_transient=200, n_record=30)
+    bc = base.reference_length
+    for mesh in ("sun_planet", "planet_ring"):
+        shift = 0.2 * getattr(base, mesh).half_backlash_m / bc
+        sa, sb = a.impacts[mesh], b.impacts[mesh]
+        assert [s.state for s in sa] == [s.state for s in sb]
+        assert all(s.back_contact == 0 for s in sa + sb)
+        assert np.allclose([s.min_deflection + shift for s in sa], [s.min_deflection for s in sb], atol=1e-6)
+    assert {s.state for s in a.impacts["planet_ring"]} == {"single-sided"}
