@@ -120,3 +120,44 @@ def test_backlash_shift_does_not_relabel_the_planetary_motion():
         assert all(s.back_contact == 0 for s in sa + sb)
         assert np.allclose([s.min_deflection + shift for s in sa], [s.min_deflection for s in sb], atol=1e-6)
     assert {s.state for s in a.impacts["planet_ring"]} == {"single-sided"}
+
+
+def _two_point_sweep(base_point):
+    """Two operating points with distinct, hand-chosen thermal data (SI)."""
+    pts = []
+    for hb, km, kc1, kt, te1 in ((40e-6, 5.0e8, 1.0e7, 1.0e9, 1.0e-7), (50e-6, 6.0e8, 2.0e7, 2.0e9, 3.0e-7)):
+        p = dict(base_point)
+        for sh in ("sp", "pr"):
+            p.update({f"half_backlash_hot_{sh}": hb, f"km_hot_{sh}": km, f"k_hot_cos_{sh}": np.array([kc1]),
+                      f"k_hot_sin_{sh}": np.array([0.0]), f"kt_{sh}": kt, f"te_cos_{sh}": np.array([te1]),
+                      f"te_sin_{sh}": np.array([0.0])})
+        pts.append(p)
+    return pts
+
+
+def test_each_reading_receives_its_quantities_at_its_operating_point(limit):
+    # Ω → sun speed ω_s = Ω ω_n (1 + z_r/z_s)/z_r (model.md §9); choose Ω at a quarter of the way
+    # between the two computed speeds, so every table value is 0.75·first + 0.25·second
+    case, mats, dt, base, _ = limit
+    w1, w2 = rpm_to_rad_per_s(4000.0), rpm_to_rad_per_s(8000.0)
+    pts = _two_point_sweep(_analytic_point(case, mats, 0.0))
+    sweep = ThermalSweep("speed", np.array([w1, w2]), tuple(pts))
+    gs = case.gearset
+    w = 0.75 * w1 + 0.25 * w2
+    omega = w * gs.z_ring / (1 + gs.z_ring / gs.z_sun) / base.natural_frequency_rad_per_s
+    hb, km, kc1, kt, te1 = 42.5e-6, 5.25e8, 1.25e7, 1.25e9, 1.5e-7
+    phases = np.linspace(0, 1, 9, endpoint=False)
+    k_hot = km + kc1 * np.cos(2 * np.pi * phases)
+    static = case.dynamics.transmission_error_m
+    for reading, k_expect, te_expect in (("study", 1 / (1 / k_hot + 1 / kt), static),
+                                         ("backlash", k_hot, static),
+                                         ("physical", k_hot, static - te1)):
+        p = ThermalSweepFactory(base, "omega", tuple(sweep.x), thermal_tables(sweep), reading).parameters(omega)
+        for mesh in (p.sun_planet, p.planet_ring):
+            assert mesh.half_backlash_m == pytest.approx(hb, rel=1e-12)
+            # the series form is sampled at 257 phases and interpolated linearly: error ≤ (2π/256)²/8
+            # of the cosine term's amplitude (≈ 2e-6 of k here); the Fourier forms are exact
+            rtol = 1e-5 if reading == "study" else 1e-12
+            assert np.allclose(mesh.stiffness(phases), k_expect, rtol=rtol)
+            assert mesh.transmission_error_cos_m[0] == pytest.approx(te_expect, rel=1e-12)
+        assert p.omega == pytest.approx(omega, rel=1e-12)
