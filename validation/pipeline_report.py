@@ -63,7 +63,7 @@ def _stiffness_key(reading: str) -> str:
 def evaluate_claims(case, speed_sweep, torque_sweep, dyn, reading: str = "study") -> list:
     """A verdict for every claim of paper-claims.md under one reading of :data:`READINGS`,
     computed from this run's data. T1–T3, D1 and B1–B3 do not depend on the reading; K1–K2 use
-    the reading's stiffness, N1–N5 its bifurcation diagrams."""
+    the reading's stiffness, N1–N5 its bifurcation diagrams (inconclusive when ``dyn`` is None)."""
     n_rpm = rad_per_s_to_rpm(speed_sweep.x)
     torque = torque_sweep.x
     out = []
@@ -99,8 +99,9 @@ def evaluate_claims(case, speed_sweep, torque_sweep, dyn, reading: str = "study"
                             "torque": (torque_sweep.scalar(f"{k}_sp"), torque_sweep.scalar(f"{k}_pr"))}))
     out.append(cl.check_k2(n_rpm, {"SP": speed_sweep.scalar(f"{k}_sp"), "PR": speed_sweep.scalar(f"{k}_pr")},
                            torque, {"SP": torque_sweep.scalar(f"{k}_sp"), "PR": torque_sweep.scalar(f"{k}_pr")}))
-    out += dynamics_claims(dyn, reading)
-    return cl.complete(out)
+    if dyn is not None:
+        out += dynamics_claims(dyn, reading)
+    return cl.complete(out, "no dynamics results given")
 
 
 def _common(orig, therm):
@@ -282,6 +283,11 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
     fig = _figures(case, speed_sweep, torque_sweep, dyn, figdir)
     by_reading = claims_by_reading(case, speed_sweep, torque_sweep, dyn)
     depends = reading_dependence(by_reading)
+    import json
+
+    (Path(outdir) / "data" / "claims.json").write_text(json.dumps(
+        {"readings": {rd: [r.to_dict() for r in res] for rd, res in by_reading.items()},
+         "depends_on_reading": depends}, indent=1))
     verdicts = by_reading["physical"]
     ref, w_ref = _reference_point(speed_sweep, case)
     n_rpm = rad_per_s_to_rpm(speed_sweep.x)

@@ -52,6 +52,21 @@ def test_claims_table_has_a_verdict_per_claim(quick_run):
     assert n_verdicts == 3 * len(CLAIMS)
 
 
+def test_claims_json_has_every_claim_under_every_reading(quick_run):
+    # 14 claims × 3 readings; claims that rest on the thermal chain alone (T, D, B) cannot depend
+    # on the reading, and "depends_on_reading" is exactly "the three verdicts differ"
+    data = json.loads((quick_run / "data" / "claims.json").read_text())
+    readings = data["readings"]
+    assert set(readings) == {"study", "backlash", "physical"}
+    for rd, results in readings.items():
+        assert [r["id"] for r in results] == [c.id for c in CLAIMS]
+    for i, c in enumerate(CLAIMS):
+        verdicts = {readings[rd][i]["verdict"] for rd in readings}
+        assert data["depends_on_reading"][c.id] == (len(verdicts) > 1)
+        if c.id[0] in "TDB":
+            assert len(verdicts) == 1, c.id
+
+
 def test_rerun_resumes_from_cache(quick_run):
     # the second run finds every stage cached: the thermal points are not recomputed
     stamp = {p: p.stat().st_mtime_ns for p in (quick_run / "cache" / "thermal_chain").glob("*.json")}

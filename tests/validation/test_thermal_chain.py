@@ -102,3 +102,21 @@ def test_held_ring_at_the_housing_temperature_is_stress_free(case, coarse):
     assert np.max(warm.nodal_stress()["von_mises"]) < 1e-6 * scale
     cold = fem.solve_thermoelastic(coarse["ring"], t_asm + dt, mat, fixed=("outer",), t_ref=t_asm, solver="direct")
     assert np.max(cold.nodal_stress()["von_mises"]) > 0.3 * scale
+
+
+def test_stiffness_claims_read_the_stiffness_of_their_reading(result, case):
+    # K1 (k_SP < k_PR at every point) through the real claim evaluation: a sweep built so that the
+    # study's coupled k_c has SP below PR while the hot mesh stiffness k_m(E(T)) has SP above PR.
+    # The study's reading must find K1 holding, the other two must not.
+    from planetherm.validation.pipeline_report import evaluate_claims
+    from planetherm.validation.thermal_sweep import ThermalSweep
+
+    pts = []
+    for i in range(3):
+        p = dict(result)
+        p.update(kc_sp=1.0e8 + i, kc_pr=2.0e8 + i, km_hot_sp=6.0e8 - i, km_hot_pr=5.0e8 - i)
+        pts.append(p)
+    sweep = ThermalSweep("speed", np.array([100.0, 200.0, 300.0]), tuple(pts))
+    k1 = {rd: {r.id: r for r in evaluate_claims(case, sweep, sweep, None, rd)}["K1"].verdict
+          for rd in ("study", "backlash", "physical")}
+    assert k1 == {"study": "holds", "backlash": "does not hold", "physical": "does not hold"}
