@@ -20,10 +20,11 @@ at the same deflection as the exact load sharing; with every pair loaded it is t
 stiffness-weighted mean e_T = Σ k_j e_j / Σ k_j. Only its variation over the cycle acts on a
 torque-driven set (a constant is taken up by a rigid rotation); its mean is kept for reports.
 
-Closed form used as a check (tests): a sun uniformly ΔT hotter than a cold planet, equal pair
-stiffness, every pair loaded: e_j = ε s_j with ε = α ΔT, so e_T ramps with slope ε p_b per cycle
-in single contact and jumps by the base-pitch mismatch Δp_b = ε p_b shared between the pairs;
-its peak-to-peak over a cycle is Δp_b · max(ε_α − 1, 2 − ε_α) for 1 < ε_α < 2.
+Closed form used as a check (tests): gear 1 uniformly ΔT hotter than a cold gear 2 (no carrier
+growth), equal pair stiffness, every pair loaded: e_j = ε s_j with ε = α ΔT, so with n pairs in
+contact e_T = ε(s_A + (φ + (n − 1)/2) p_b): it ramps by Δp_b = ε p_b (the base-pitch mismatch) per
+cycle and drops by Δp_b/2 whenever a pair enters or leaves. With f = frac(ε_α) its peak-to-peak
+over a cycle is Δp_b · max(f, 1 − f), for any contact ratio.
 SI units: m, N, N/m.
 """
 from __future__ import annotations
@@ -78,8 +79,9 @@ class ThermalTransmissionError:
     (the mesh closes); ``pair_approach_m`` (pairs, phases) the unloaded approach e_j of every pair
     (NaN out of contact); ``separated`` where a pair in geometric contact carries no load;
     ``mean_m``, ``cosine_m``, ``sine_m``: Fourier series e_T = mean + Σ_h a_h cos 2πhφ + b_h sin 2πhφ;
-    ``base_pitch_mismatch_m``: e(s_C + p_b) − e(s_C), the hot base-pitch difference felt by
-    successive pairs at the pitch point; ``normal_force_n``: the mesh force of the load sharing.
+    ``base_pitch_mismatch_m``: e(s + p_b) − e(s) for two positions one base pitch apart inside the
+    path of contact, centred on the pitch point where they fit: the hot base-pitch difference felt
+    by successive pairs; ``normal_force_n``: the mesh force of the load sharing.
     """
 
     mesh: str
@@ -186,7 +188,7 @@ def thermal_transmission_error(gearset, mesh: str, materials: dict, delta_t: dic
     mean = float(np.sum(weights * en))
     cos_c = np.array([2 * np.sum(weights * en * np.cos(2 * np.pi * h * nodes)) for h in range(1, harmonics + 1)])
     sin_c = np.array([2 * np.sum(weights * en * np.sin(2 * np.pi * h * nodes)) for h in range(1, harmonics + 1)])
-    s_c = np.array([g.s_c_m, g.s_c_m + p_b])
-    e_c = approach(s_c)
+    s_lo = min(max(g.s_c_m - 0.5 * p_b, g.s_a_m), g.s_e_m - p_b)  # both inside A–E (ε_α > 1)
+    e_c = approach(np.array([s_lo, s_lo + p_b]))
     return ThermalTransmissionError(mesh, phase, e_t, e_pairs, separated, mean, cos_c, sin_c,
                                     float(e_c[1] - e_c[0]), float(f_n))

@@ -227,22 +227,29 @@ class ThermalState:
     (K) or a keyword: ``"assembly"`` (they stay at the assembly temperature), ``"oil"`` (the oil
     inlet temperature: what a gearbox at steady state has, the default) or ``"planet_mean"``
     (the planets' mean FE temperature). ``carrier_expansion_per_k`` and
-    ``housing_expansion_per_k``: their expansion coefficients α (1/K; default steel, as the gears).
+    ``housing_expansion_per_k``: their expansion coefficients α (1/K); None (the default) takes
+    the gear material's α, so that a uniform rise of everything stays a homothety.
     """
 
     assembly_temperature_k: float = 293.15
     carrier_temperature_k: object = "oil"
     housing_temperature_k: object = "oil"
-    carrier_expansion_per_k: float = 11.5e-6
-    housing_expansion_per_k: float = 11.5e-6
+    carrier_expansion_per_k: float | None = None
+    housing_expansion_per_k: float | None = None
 
     def __post_init__(self):
         f = "thermal_state."
         check_range(f + "assembly_temperature_k", self.assembly_temperature_k, lo=150.0, hi=700.0)
         for name in ("carrier_temperature_k", "housing_temperature_k"):
             object.__setattr__(self, name, _temperature_choice(f + name, getattr(self, name)))
-        check_range(f + "carrier_expansion_per_k", self.carrier_expansion_per_k, lo=0.0, hi=1e-4)
-        check_range(f + "housing_expansion_per_k", self.housing_expansion_per_k, lo=0.0, hi=1e-4)
+        for name in ("carrier_expansion_per_k", "housing_expansion_per_k"):
+            if getattr(self, name) is not None:
+                check_range(f + name, getattr(self, name), lo=0.0, hi=1e-4)
+
+    def expansion_per_k(self, which: str, material_expansion_per_k: float) -> float:
+        """α (1/K) of "carrier" or "housing": its own, or the gear material's when not given."""
+        v = getattr(self, f"{which}_expansion_per_k")
+        return float(material_expansion_per_k if v is None else v)
 
     def resolve(self, which: str, oil_k: float, planet_mean_k: float | None = None) -> float:
         """The temperature (K) of ``which`` ("carrier" or "housing") for an oil temperature
@@ -258,17 +265,21 @@ class ThermalState:
             return float(planet_mean_k)
         return float(v)
 
-    def describe(self) -> str:
+    def describe(self, material_expansion_per_k: float | None = None) -> str:
         """The reference state in words (for reports)."""
         def say(v):
             if isinstance(v, str):
                 return {"assembly": "at the assembly temperature", "oil": "at the oil inlet temperature",
                         "planet_mean": "at the planets' mean temperature"}[v]
             return f"at {v - ZERO_CELSIUS_K:.1f} °C"
+        def alpha(v):
+            if v is not None:
+                return f"α = {v:.3g} 1/K"
+            return "α of the gears" if material_expansion_per_k is None else f"α = {material_expansion_per_k:.3g} 1/K"
         return (f"thermal strains count from the assembly temperature "
                 f"{self.assembly_temperature_k - ZERO_CELSIUS_K:.1f} °C; carrier "
-                f"{say(self.carrier_temperature_k)} (α = {self.carrier_expansion_per_k:.3g} 1/K); housing holding "
-                f"the ring's outer wall {say(self.housing_temperature_k)} (α = {self.housing_expansion_per_k:.3g} 1/K)")
+                f"{say(self.carrier_temperature_k)} ({alpha(self.carrier_expansion_per_k)}); housing holding "
+                f"the ring's outer wall {say(self.housing_temperature_k)} ({alpha(self.housing_expansion_per_k)})")
 
 
 MIST_RULES = ("volume", "dilute")
@@ -467,7 +478,8 @@ def case_to_toml(case: Case) -> str:
         lines.append(f"\n[{sec}]")
         obj = getattr(case, sec)
         for f in fields(obj):
-            lines.append(f"{f.name} = {fmt(getattr(obj, f.name))}")
+            if getattr(obj, f.name) is not None:  # None = "not given" (TOML has no null)
+                lines.append(f"{f.name} = {fmt(getattr(obj, f.name))}")
     sw = case.sweeps
     lines += ["\n[sweeps]", f"speed_torque_n_m = {fmt(sw.speed_torque_n_m)}",
               f"speed_rpm = {fmt([rad_per_s_to_rpm(w) for w in sw.speed_rad_per_s])}",

@@ -172,11 +172,12 @@ class ImpactState:
         return IMPACT_STATES.index(self.state)
 
 
-def impact_state(deflection, half_backlash, tangential_band=0.02):
+def impact_state(deflection, half_backlash, tangential_band):
     """Impact state of a mesh from its deflection history (model.md §9).
 
     none: min δ > b + β; tangential (grazing): |min δ − b| ≤ β; single-sided: −b < min δ < b − β;
-    double-sided: min δ ≤ −b. Fractions from the (uniformly sampled) history.
+    double-sided: min δ ≤ −b (checked first: back contact is never called grazing, even for
+    b < β). Fractions from the (uniformly sampled) history.
 
     The grazing band β = ``tangential_band`` is an absolute length in the units of δ and b — in
     the dimensionless dynamics a fraction of the characteristic length b_c, the same for every
@@ -188,13 +189,13 @@ def impact_state(deflection, half_backlash, tangential_band=0.02):
     b = float(half_backlash)
     lo, hi = float(d.min()), float(d.max())
     band = float(tangential_band)
-    if lo > b + band:
+    if lo <= -b:
+        state = "double-sided"
+    elif lo > b + band:
         state = "none"
     elif abs(lo - b) <= band:
         state = "tangential"
-    elif lo > -b:
-        state = "single-sided"
     else:
-        state = "double-sided"
+        state = "single-sided"
     return ImpactState(state, lo, hi, float(np.mean(d > b)), float(np.mean(np.abs(d) <= b)),
                        float(np.mean(d < -b)))

@@ -298,8 +298,11 @@ def run_dynamics_stage(case, prof, speed_sweep, torque_sweep, outdir: Path, cach
     omega_t = base.omega_from_sun_speed(sw.torque_speed_rad_per_s)
     omega_r = rich_omega(results["omega_original"], *covered)
     w_rich = base.sun_speed_from_omega(omega_r)
-    rich_pts = thermal_points([OperatingPoint(w_rich, t) for t in sw.torque_n_m])
-    rich_sweep = ThermalSweep("torque", np.asarray(sw.torque_n_m, float), tuple(rich_pts))
+    # thermal data at the rich Ω's speed at three torques of the run's torque range (the chain's
+    # results are close to linear in torque, claim T3: R² ≥ 0.998 on the reference case)
+    t_rich = np.unique([float(np.min(torque_sweep.x)), float(np.median(torque_sweep.x)), float(np.max(torque_sweep.x))])
+    rich_pts = thermal_points([OperatingPoint(w_rich, float(t)) for t in t_rich])
+    rich_sweep = ThermalSweep("torque", t_rich, tuple(rich_pts))
     torques = np.linspace(float(np.min(torque_sweep.x)), float(np.max(torque_sweep.x)), prof.torque_points)
     for sweep_name, tsweep, om in (("torque", torque_sweep, omega_t), ("torque_rich", rich_sweep, omega_r)):
         tb = _torque_base(case, base, tsweep, om)

@@ -11,6 +11,7 @@ Stages (each expensive one cached by a hash of its inputs, so an interrupted run
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 import time
 from dataclasses import asdict, dataclass
@@ -98,8 +99,10 @@ def run_pipeline(case, outdir: Path, quick: bool = False, scheduler=None, worker
     save_sweep(dyn.rich_torque_sweep, outdir / "data" / "thermal_torque_rich.npz")
     from planetherm.validation.sensitivity import reference_point_sensitivity
 
-    sens = reference_point_sensitivity(case, prof.chain_settings(), cache, lambda c, ops: run_thermal_points(
-        c, prof.chain_settings(), cache, ops, workers=workers, scheduler=scheduler, desc="sensitivity (FE)"))
+    # differences between variants at one mesh: a coarser mesh than the run's is enough (size factor >= 2)
+    sens_settings = dataclasses.replace(prof.chain_settings(), size_factor=max(prof.size_factor, 2.0))
+    sens = reference_point_sensitivity(case, sens_settings, cache, lambda c, ops: run_thermal_points(
+        c, sens_settings, cache, ops, workers=workers, scheduler=scheduler, desc="sensitivity (FE)"))
     elapsed = time.perf_counter() - t_start
     report = write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir, elapsed, sensitivity=sens)
     (outdir / "data" / "run.json").write_text(json.dumps(

@@ -6,6 +6,7 @@ closes); the backlash claims (B1–B3) are tested on its magnitude |Δj|, as the
 """
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -119,34 +120,67 @@ def _sub(res, idx):
             np.asarray(res.lle_per_period, float)[idx], [_worst_impacts(res)[i] for i in idx])
 
 
+def _inconclusive(cid: str, why: str, **numbers):
+    return cl.ClaimResult(cid, cl.CLAIMS_BY_ID[cid].claim, cl.INCONCLUSIVE, why, numbers)
+
+
 def dynamics_claims(dyn, reading: str = "study") -> list:
     """N1–N5 from the bifurcation results of one reading, original and thermal compared at the
-    same Ω (the thermal diagram's points). Where a test needs thermal data outside the Ω range the
-    thermal diagram covers (``thermal_omega = "restrict"``), the verdict is inconclusive."""
+    same Ω (the thermal diagram's points).
+
+    N1 is judged on the reading's thermal diagram (the original system's N1 is in the report
+    beside it). Where a test needs thermal data outside the Ω range the thermal diagram covers
+    (``thermal_omega = "restrict"``) the verdict is inconclusive: N1 and N3 unless the thermal
+    diagram spans the whole range (N3: its high band), N2's "does not hold" unless it does, N4
+    when the original is chaotic outside it. N5 is judged at condition 2's Ω (as the study); the
+    verdict at the rich Ω is in its numbers."""
     r = dyn.results
     om, ot = r["omega_original"], r[f"omega_{reading}"]
     to, tt = r["torque_original"], r[f"torque_{reading}"]
     tro, trt = r["torque_rich_original"], r[f"torque_rich_{reading}"]
     idx = _common(om, ot)
     x, o_lab, o_lle, o_imp = _sub(om, idx)
-    out = [cl.check_n1(ot.values, ot.motion, ot.lle_per_period, LLE_CHAOS_PER_PERIOD, unit="(–)"),
-           cl.check_n2({"omega": (x, o_imp, _worst_impacts(ot)),
-                        "torque": (to.values, _worst_impacts(to), _worst_impacts(tt)),
-                        "torque_rich": (tro.values, _worst_impacts(tro), _worst_impacts(trt))})]
+    full = idx.size == len(om.values)
+    covered = dict(omega_covered=[float(np.min(ot.values)), float(np.max(ot.values))],
+                   omega_range=[float(np.min(om.values)), float(np.max(om.values))])
+    if full:
+        n1 = cl.check_n1(ot.values, ot.motion, ot.lle_per_period, LLE_CHAOS_PER_PERIOD, unit="(–)")
+    else:
+        n1 = _inconclusive("N1", "the thermal diagram covers only part of the Ω range.", **covered)
+    n2 = cl.check_n2({"omega": (x, o_imp, _worst_impacts(ot)),
+                      "torque": (to.values, _worst_impacts(to), _worst_impacts(tt)),
+                      "torque_rich": (tro.values, _worst_impacts(tro), _worst_impacts(trt))})
+    if n2.verdict == cl.DOES_NOT_HOLD and not full:
+        n2 = _inconclusive("N2", "no change to single-sided impact on the covered Ω range, but the thermal "
+                                 "diagram covers only part of it. " + n2.evidence, **covered)
     split = float(np.median(om.values))  # the middle of the study's Ω range, whatever the thermal data cover
-    out.append(cl.check_n3(x, o_lab, ot.motion, split))
+    high = np.asarray(om.values, float) >= split
+    if np.all(np.isin(np.flatnonzero(high), idx)):
+        n3 = cl.check_n3(x, o_lab, ot.motion, split)
+    else:
+        n3 = _inconclusive("N3", f"the thermal diagram does not cover the whole high band Ω >= {split:.4g}.",
+                           omega_split=split, **covered)
     outside = np.ones(len(om.values), bool)
     outside[idx] = False
     chaotic_outside = np.asarray(om.lle_per_period, float)[outside] > LLE_CHAOS_PER_PERIOD
     if chaotic_outside.any():
-        out.append(cl.ClaimResult("N4", cl.CLAIMS_BY_ID["N4"].claim, cl.INCONCLUSIVE,
-                                  f"the original system is chaotic at {int(chaotic_outside.sum())} Ω point(s) "
-                                  "outside the thermal data's Ω range, so its chaotic interval cannot be compared.",
-                                  {"omega_covered": [float(np.min(ot.values)), float(np.max(ot.values))]}))
+        n4 = _inconclusive("N4", f"the original system is chaotic at {int(chaotic_outside.sum())} Ω point(s) "
+                                 "outside the thermal data's Ω range, so its chaotic interval cannot be compared.",
+                           **covered)
     else:
-        out.append(cl.check_n4(x, o_lle, ot.lle_per_period, LLE_CHAOS_PER_PERIOD))
-    out.append(cl.check_n5(to.values, to.motion, tt.motion, float(np.median(to.values))))
-    return out
+        n4 = cl.check_n4(x, o_lle, ot.lle_per_period, LLE_CHAOS_PER_PERIOD)
+    n5 = cl.check_n5(to.values, to.motion, tt.motion, float(np.median(to.values)))
+    rich = cl.check_n5(tro.values, tro.motion, trt.motion, float(np.median(tro.values)))
+    n5 = dataclasses.replace(n5, evidence=n5.evidence + f" At the rich Ω = {dyn.omega_rich:.4g}: {rich.verdict} "
+                             f"({rich.evidence})", numbers={**n5.numbers, "rich_omega": dyn.omega_rich,
+                                                            "rich_omega_verdict": rich.verdict})
+    return [n1, n2, n3, n4, n5]
+
+
+def original_n1(dyn):
+    """N1 on the original system's Ω diagram (the claim's reading before thermal deformation)."""
+    om = dyn.results["omega_original"]
+    return cl.check_n1(om.values, om.motion, om.lle_per_period, LLE_CHAOS_PER_PERIOD, unit="(–)")
 
 
 def claims_by_reading(case, speed_sweep, torque_sweep, dyn) -> dict:
@@ -250,7 +284,9 @@ def _mapping_text(dyn) -> str:
     if dyn.thermal_omega == "extend":
         ext = ", ".join(f"{v:.0f}" for v in dyn.extension_rpm) or "none needed"
         return ("extend: thermal data computed up to the speed of Ω_max at the speed sweep's torque "
-                f"(added sun speeds, rpm: {ext}); no Ω uses data beyond the computed speeds")
+                f"(added sun speeds, rpm: {ext}); no Ω uses data beyond the computed speeds. The added speeds lie "
+                "beyond the study's speed range: there the thermal chain's correlations (convection, friction) are "
+                "used outside the range they were fitted on, and the thermal diagrams' high-Ω band rests on them")
     return "restrict: thermal diagrams only over the Ω of the computed speeds; claims needing more are inconclusive"
 
 
@@ -305,7 +341,7 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
              + f". {sum(depends.values())} verdicts depend on the reading: "
              + (", ".join(cid for cid, d in depends.items() if d) or "none")
              + " (table at the end; a claim that does not hold is a finding, not a failure).",
-             "Reference state: " + case.thermal_state.describe() + ". Backlash, stiffness and thermal transmission "
+             "Reference state: " + case.thermal_state.describe(case.material.thermal_expansion_per_k) + ". Backlash, stiffness and thermal transmission "
              "error use the ring held in its housing (the FE's boundary); the study's free-ring model is used only "
              "for claim D1.")
     rep.table(["quantity", "value"], [
@@ -345,14 +381,14 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
                "temperature, Hertz pressure and backlash change along each line of action.",
                svg_path=fig["loa"].with_suffix(".svg"))
     rep.section("FE against analytic thermal deformation (Fig. 7)")
-    rep.figure(fig["deformation"], "Flank-normal thermal displacement toward the mate, FE (ring outer wall fixed) "
+    rep.figure(fig["deformation"], "Flank-normal thermal displacement toward the mate, FE (ring outer wall held by the housing) "
                "and analytic (ring outer face free, the study's model).", svg_path=fig["deformation"].with_suffix(".svg"))
     rep.table(DEFORMATION_HEADERS, deformation_rows(ref),
               caption=f"FE vs analytic at {rad_per_s_to_rpm(w_ref):.0f} rpm, {case.sweeps.speed_torque_n_m:.0f} N·m")
     rep.section("Backlash change (Figs 8–9)")
     rep.text("Δj < 0: the normal backlash closes. Nominal (cold) normal backlash: "
              f"SP {ref['backlash_nominal_sp'] * 1e6:.1f} µm, PR {ref['backlash_nominal_pr'] * 1e6:.1f} µm. "
-             "Reference state: " + case.thermal_state.describe() + ". Each Δj splits into its preheat part "
+             "Reference state: " + case.thermal_state.describe(case.material.thermal_expansion_per_k) + ". Each Δj splits into its preheat part "
              "(every body uniformly at the oil temperature, carrier and housing in their state for it) and its "
              "operating part (frictional heating).")
     rep.table(["operating point", ("Δj SP", "µm"), ("preheat SP", "µm"), ("operating SP", "µm"),
@@ -377,7 +413,8 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
               caption="Thermal transmission error", fmt="{:.3f}")
     rep.section("Nonlinear dynamics, original against thermal (Fig. 12)")
     rep.text(*docstring_paragraphs(DYNAMICS_DOC.split("\n\n", 1)[1]))
-    rep.text(f"Torque sweeps at Ω = {dyn.omega_torque_sweep:.4f}. Per point: {prof.n_transient} transient and "
+    rep.text(f"Torque sweeps at Ω = {dyn.omega_torque_sweep:.4f} (condition 2's speed) and Ω = {dyn.omega_rich:.4f} "
+             f"(the largest LLE of the original diagram inside the thermal data). Per point: {prof.n_transient} transient and "
              f"{prof.n_record} recorded mesh periods; LLE by the variational equations; chaos where the LLE per "
              f"forcing period exceeds {LLE_CHAOS_PER_PERIOD}.")
     for name, res in dyn.results.items():
@@ -406,9 +443,16 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
                     + ["yes" if depends[c.id] else "no"])
     rep.table(["claim", "statement"] + [READING_TITLES[rd] for rd in READINGS] + ["depends on the reading"], rows,
               caption="Verdicts under each reading (evidence and numbers below)")
+    n1o = original_n1(dyn)
     rep.text("What the readings do not change: T1–T3, D1 and B1–B3 rest on the thermal chain alone; they depend "
              "instead on the reference state (case [thermal_state]) and on the least certain inputs (case [model], "
-             "`planetherm sensitivity`).")
+             "`planetherm sensitivity`). K1–K2 test the stiffness each reading hands to the dynamics: the study's "
+             "coupled k_c, or k_m(E(T)) for the other two, which cannot rise with torque (a linear tooth model's "
+             "stiffness does not depend on load, and the teeth run hotter), so K2 cannot hold under them. N1 is "
+             "judged on each reading's thermal diagram; on the original system's diagram it "
+             f"{'is ' if n1o.verdict == cl.INCONCLUSIVE else ''}{n1o.verdict} "
+             f"({n1o.evidence}) The study's reading is the study's formula with this project's reference state and "
+             "ring model, not the study's own numbers.")
     for rd in READINGS:
         rep.claims(by_reading[rd], caption=f"Claims under the {READING_TITLES[rd]} reading")
     if sensitivity is not None:

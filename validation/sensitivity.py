@@ -86,7 +86,9 @@ OUTPUTS = {
     "max |Δj| SP": ("µm", lambda r: 1e6 * float(np.max(np.abs(r["dj_sp"])))),
     "max |Δj| PR": ("µm", lambda r: 1e6 * float(np.max(np.abs(r["dj_pr"])))),
     "k_m(E(T)) SP": ("N/µm", lambda r: 1e-6 * r["km_hot_sp"]),
+    "k_m(E(T)) PR": ("N/µm", lambda r: 1e-6 * r["km_hot_pr"]),
     "coupled k_c SP": ("N/µm", lambda r: 1e-6 * r["kc_sp"]),
+    "coupled k_c PR": ("N/µm", lambda r: 1e-6 * r["kc_pr"]),
 }
 
 

@@ -259,6 +259,8 @@ def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSetting
     t_carrier = state.resolve("carrier", t_oil, t_planet)
     t_housing = state.resolve("housing", t_oil, t_planet)
     res.update(T_assembly_k=t_asm, T_carrier_k=t_carrier, T_housing_k=t_housing, T_planet_mean_k=t_planet)
+    alpha_c = state.expansion_per_k("carrier", mats["planet"].thermal_expansion_per_k)
+    alpha_h = state.expansion_per_k("housing", mats["ring"].thermal_expansion_per_k)
     # --- temperatures (the study's Figs 4–5) and heat balance
     profiles = {}
     for g in GEARS:
@@ -279,9 +281,8 @@ def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSetting
         res[f"heat_rate_{key[0]}_{key[1]}_w"] = q.heat_rate_w()
 
     # --- FE thermoelastic deformation and the analytic models along the loaded flanks
-    eps_housing = state.housing_expansion_per_k * (t_housing - t_asm)
-    held = dict(ring_boundary="outer_fixed", housing_delta_t_k=t_housing - t_asm,
-                housing_expansion_per_k=state.housing_expansion_per_k)
+    eps_housing = alpha_h * (t_housing - t_asm)
+    held = dict(ring_boundary="outer_fixed", housing_delta_t_k=t_housing - t_asm, housing_expansion_per_k=alpha_h)
     elastic = {}
     for g in GEARS:
         fixed = (_housing_wall(eps_housing),) if g == "ring" else ()
@@ -309,11 +310,10 @@ def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSetting
 
     # --- flash and contact temperatures, backlash change, stiffness and thermal TE (analytic, FE ΔT(r))
     delta_t = {g: profiles[g] for g in GEARS}
-    carrier = dict(carrier_delta_t_k=t_carrier - t_asm, carrier_expansion_per_k=state.carrier_expansion_per_k)
+    carrier = dict(carrier_delta_t_k=t_carrier - t_asm, carrier_expansion_per_k=alpha_c)
     # preheat: every gear uniformly at the oil temperature, carrier and housing in their state for it
     pre_dt = t_oil - t_asm
-    pre_carrier = dict(carrier_delta_t_k=state.resolve("carrier", t_oil, t_oil) - t_asm,
-                       carrier_expansion_per_k=state.carrier_expansion_per_k)
+    pre_carrier = dict(carrier_delta_t_k=state.resolve("carrier", t_oil, t_oil) - t_asm, carrier_expansion_per_k=alpha_c)
     pre_held = dict(held, housing_delta_t_k=state.resolve("housing", t_oil, t_oil) - t_asm)
     for mesh, short in (("sun_planet", "sp"), ("planet_ring", "pr")):
         geo = mesh_geometry(gs, mesh)

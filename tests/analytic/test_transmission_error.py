@@ -26,27 +26,46 @@ def test_equal_uniform_rise_everywhere_gives_no_te_and_j_alpha_dt(case, material
     assert not te.separated.any()
 
 
-def test_uniform_sun_against_cold_planet_te_is_the_pitch_mismatch_sawtooth(case, materials):
-    # Sun homothetic by ε = α ΔT, planet and carrier cold: each pair's approach is e_j = ε s_j
+@pytest.mark.parametrize("mesh, hot", [("sun_planet", "sun"), ("planet_ring", "planet")])
+def test_uniform_gear_1_against_cold_gear_2_te_is_the_pitch_mismatch_sawtooth(case, materials, mesh, hot):
+    # Gear 1 homothetic by ε = α ΔT, gear 2 and carrier cold: each pair's approach is e_j = ε s_j
     # (δ_n = ερ, model.md §7), so successive pairs differ by the base-pitch mismatch Δp_b = ε p_b.
-    # Equal shares, every pair loaded (1 < ε_α < 2): e_T = ε(s_A + (φ + ½)p_b) in double contact,
-    # ε(s_A + φ p_b) in single contact; peak-to-peak Δp_b · max(ε_α − 1, 2 − ε_α) (derived in
-    # analytic/transmission_error.py). Sampling φ on n points misses each extremum by at most one
-    # step of the ramp, Δp_b/n: tolerance 2Δp_b/n.
+    # Equal shares, every pair loaded: with n pairs in contact e_T = ε(s_A + (φ + (n−1)/2) p_b);
+    # peak-to-peak Δp_b · max(f, 1 − f), f = frac(ε_α) (derived in analytic/transmission_error.py).
+    # Sampling φ on n points misses each extremum by at most one step of the ramp, Δp_b/n:
+    # tolerance 2Δp_b/n.
     dt, n = 1.0, 4000
-    g = mesh_geometry(case.gearset, "sun_planet")
-    dp = materials["sun"].thermal_expansion_per_k * dt * g.base_pitch_m
-    te = an.thermal_transmission_error(case.gearset, "sun_planet", materials, {"sun": dt, "planet": 0.0, "ring": 0.0},
-                                       100.0, load_sharing="equal", n_phase=n)
-    eps_a = g.contact_ratio
-    assert 1 < eps_a < 2
-    assert te.peak_to_peak_m == pytest.approx(dp * max(eps_a - 1, 2 - eps_a), abs=2 * dp / n)
+    g = mesh_geometry(case.gearset, mesh)
+    dp = materials[hot].thermal_expansion_per_k * dt * g.base_pitch_m
+    delta_t = {"sun": 0.0, "planet": 0.0, "ring": 0.0, hot: dt}
+    te = an.thermal_transmission_error(case.gearset, mesh, materials, delta_t, 100.0, load_sharing="equal", n_phase=n)
+    f = g.contact_ratio % 1.0
+    assert te.peak_to_peak_m == pytest.approx(dp * max(f, 1 - f), abs=2 * dp / n)
     assert te.base_pitch_mismatch_m == pytest.approx(dp, rel=1e-9)
     # with the potential-energy pair stiffness the load sharing is weighted, the mismatch the same
-    te_k = an.thermal_transmission_error(case.gearset, "sun_planet", materials,
-                                         {"sun": dt, "planet": 0.0, "ring": 0.0}, 100.0)
+    te_k = an.thermal_transmission_error(case.gearset, mesh, materials, delta_t, 100.0)
     assert te_k.base_pitch_mismatch_m == pytest.approx(dp, rel=1e-9)
     assert 0 < te_k.peak_to_peak_m < dp
+
+
+def test_backlash_uses_the_driven_gears_own_base_pitch(case, materials):
+    # Sun ΔT = 50 K hotter than a cold planet, no carrier growth. With the planet's own (cold)
+    # base pitch the linearised increment of model.md §8 reduces to Δj = −Δs_b1 − 2 α_w Δr_b1
+    # = −ε (s_b1 + 2 α_w r_b1), s_b1 = r_b1 (s/r + 2 inv α) at any radius r (ISO 21771); an averaged
+    # pitch would add Δp_b/2 = ε p_b/2 (≈ +1.7 µm here).
+    from planetherm.geometry import gear_radii, tooth_thickness
+
+    gs, dt = case.gearset, 50.0
+    eps = materials["sun"].thermal_expansion_per_k * dt
+    g = mesh_geometry(gs, "sun_planet")
+    rad = gear_radii(gs, "sun")
+    r, rb = rad.pitch_m, rad.base_m
+    alpha_r = np.arccos(rb / r)
+    s_b1 = rb * (float(tooth_thickness(gs, "sun", r)) / r + 2 * (np.tan(alpha_r) - alpha_r))
+    expect = -eps * (s_b1 + 2 * g.operating_pressure_angle_rad * rb)
+    bl = an.backlash_change(gs, "sun_planet", materials, {"sun": dt, "planet": 0.0, "ring": 0.0}, n=5)
+    assert np.allclose(bl.linearised_m, expect, rtol=1e-6)
+    assert np.allclose(bl.exact_m, expect, rtol=5 * eps)  # exact vs linearised: O(ε) relative
 
 
 def test_static_load_sharing_separates_a_pair_whose_mismatch_exceeds_its_share():

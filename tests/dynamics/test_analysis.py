@@ -71,11 +71,14 @@ def test_spectrum_amplitude_and_frequency():
 def test_impact_states():
     t = np.linspace(0, 1, 10001)
     b = 1.0
-    assert impact_state(3.0 + 0.5 * np.sin(2 * np.pi * t), b).state == "none"
-    assert impact_state(2.0 + 1.0 * np.sin(2 * np.pi * t), b).state == "tangential"
-    s = impact_state(1.5 + 1.0 * np.sin(2 * np.pi * t), b)
+    band = 0.02
+    assert impact_state(3.0 + 0.5 * np.sin(2 * np.pi * t), b, band).state == "none"
+    assert impact_state(2.0 + 1.0 * np.sin(2 * np.pi * t), b, band).state == "tangential"
+    s = impact_state(1.5 + 1.0 * np.sin(2 * np.pi * t), b, band)
     assert s.state == "single-sided" and 0 < s.separation < 0.5 and s.back_contact == 0
-    s = impact_state(3.0 * np.sin(2 * np.pi * t), b)
+    # back contact is double-sided even when the backlash is inside the grazing band
+    assert impact_state(0.5 * np.sin(2 * np.pi * t), 0.01, band).state == "double-sided"
+    s = impact_state(3.0 * np.sin(2 * np.pi * t), b, band)
     assert s.state == "double-sided" and s.back_contact > 0
     assert s.contact + s.separation + s.back_contact == pytest.approx(1.0)
 
@@ -84,12 +87,13 @@ def test_backlash_shift_without_back_contact_keeps_the_impact_state():
     # a pure backlash shift moves δ and b together (the motion of δ − b is the same); with no back
     # contact the state depends only on min δ − b against the fixed grazing band (model.md §9)
     t = np.linspace(0, 1, 2001)
-    for base in (3.0, 2.01, 1.6):  # none, tangential, single-sided at b = 1
+    band = 0.02
+    for base in (3.0, 2.01, 2.04, 1.6):  # none, tangential, none (0.04 above b), single-sided at b = 1
         d = base + 1.0 * np.sin(2 * np.pi * t)
-        for shift in (0.05, 0.3, 1.0):
-            a, b = impact_state(d, 1.0), impact_state(d + shift, 1.0 + shift)
+        for shift in (0.05, 0.3, 2.0):
+            a, b = impact_state(d, 1.0, band), impact_state(d + shift, 1.0 + shift, band)
             assert a.state == b.state and a.state != "double-sided"
-    # a band proportional to b would relabel: grazing within 0.02 b at b = 1 but not at b = 3
-    d = 2.015 + np.sin(2 * np.pi * t)
-    assert impact_state(d, 1.0).state == "tangential"
-    assert impact_state(d + 2.0, 3.0).state == "tangential"
+    # min δ − b = 0.04: outside the fixed band at any b; a band of 0.02 b (the old rule) would call
+    # it grazing once b ≥ 2 — the relabelling this test guards against
+    d = 2.04 + np.sin(2 * np.pi * t)
+    assert impact_state(d + 2.0, 3.0, band).state == "none"

@@ -99,27 +99,28 @@ def test_extension_speeds_cover_the_omega_range(limit):
 
 
 def test_backlash_shift_does_not_relabel_the_planetary_motion():
-    # Ω = 0.4 of the reference set with the run's [dynamics] (5 µm TE): period-1, the SP mesh grazing,
-    # the PR mesh single-sided, no back contact. Opening both backlashes by 20 % with the scales
-    # (k̄, b_c) fixed shifts every δ by the change of b and leaves δ − b, hence the motion, the same
-    # (the coordinates absorb a constant, model.md §9): the impact states may not change.
+    # Ω = 0.1 of the reference set with the run's [dynamics] (5 µm TE): period-1, no back contact,
+    # the SP mesh's min δ − b = 0.024 b_c (just outside the grazing band of 0.02 b_c). Tripling both
+    # backlashes with the scales (k̄, b_c) fixed shifts every δ by the change of b and leaves δ − b,
+    # hence the motion, the same (the coordinates absorb a constant, model.md §9): the impact states
+    # may not change. (A band of 2 % of the backlash itself would call the tripled SP mesh grazing.)
     from planetherm.dynamics import planetary_system
 
     case = planetherm.load_case()
     mats = an.case_materials(case)
-    base = dataclasses.replace(original_parameters(case, _analytic_point(case, mats, 0.0), 100.0), omega=0.4)
-    wide = dataclasses.replace(base, **{m: dataclasses.replace(getattr(base, m), half_backlash_m=1.2 * getattr(base, m).half_backlash_m)
+    base = dataclasses.replace(original_parameters(case, _analytic_point(case, mats, 0.0), 100.0), omega=0.1)
+    wide = dataclasses.replace(base, **{m: dataclasses.replace(getattr(base, m), half_backlash_m=3 * getattr(base, m).half_backlash_m)
                                         for m in ("sun_planet", "planet_ring")})
     a = steady_response(planetary_system(base), n_transient=200, n_record=30)
     b = steady_response(planetary_system(wide), n_transient=200, n_record=30)
     bc = base.reference_length
     for mesh in ("sun_planet", "planet_ring"):
-        shift = 0.2 * getattr(base, mesh).half_backlash_m / bc
+        shift = 2 * getattr(base, mesh).half_backlash_m / bc
         sa, sb = a.impacts[mesh], b.impacts[mesh]
         assert [s.state for s in sa] == [s.state for s in sb]
         assert all(s.back_contact == 0 for s in sa + sb)
         assert np.allclose([s.min_deflection + shift for s in sa], [s.min_deflection for s in sb], atol=1e-6)
-    assert {s.state for s in a.impacts["planet_ring"]} == {"single-sided"}
+    assert {s.state for s in a.impacts["sun_planet"]} == {"none"}
 
 
 def _two_point_sweep(base_point):
@@ -161,3 +162,47 @@ def test_each_reading_receives_its_quantities_at_its_operating_point(limit):
             assert np.allclose(mesh.stiffness(phases), k_expect, rtol=rtol)
             assert mesh.transmission_error_cos_m[0] == pytest.approx(te_expect, rel=1e-12)
         assert p.omega == pytest.approx(omega, rel=1e-12)
+
+
+def test_planet_mean_carrier_and_sweep_helpers():
+    from planetherm.case import ThermalState
+    from planetherm.validation.dynamics_stage import merge_sweeps, rich_omega
+
+    st = ThermalState(carrier_temperature_k="planet_mean", housing_temperature_k=330.0)
+    assert st.resolve("carrier", 343.15, 351.0) == 351.0 and st.resolve("housing", 343.15, 351.0) == 330.0
+    with pytest.raises(InputError, match="planet temperature"):
+        st.resolve("carrier", 343.15)
+    a = ThermalSweep("speed", np.array([1.0, 3.0]), ({"k": 1}, {"k": 3}))
+    m = merge_sweeps(a, [{"k": 2}, {"k": 0}], [2.0, 0.5])
+    assert list(m.x) == [0.5, 1.0, 2.0, 3.0] and [p["k"] for p in m.points] == [0, 1, 2, 3]
+
+    class Res:  # the largest LLE inside [lo, hi], not outside
+        values = np.array([0.1, 0.5, 0.9, 1.5])
+        lle_per_period = np.array([0.3, 0.05, 0.2, 0.9])
+    assert rich_omega(Res, 0.2, 1.0) == 0.9
+    with pytest.raises(InputError):
+        rich_omega(Res, 2.0, 3.0)
+
+
+def test_restricted_thermal_diagram_gives_inconclusive_not_holds():
+    # thermal_omega = "restrict": the thermal diagram covers Ω ≤ 0.6 of an original diagram over
+    # 0.1–2.0 that is chaotic at Ω = 1.5. N1, N3 and N4 need the uncovered range: inconclusive.
+    from types import SimpleNamespace
+
+    from planetherm.validation.pipeline_report import dynamics_claims
+
+    def res(values, motion, lle, impact=0):
+        n = len(values)
+        return SimpleNamespace(values=np.asarray(values, float), motion=list(motion), lle_per_period=np.asarray(lle, float),
+                               impact_code=np.full((n, 2), impact))
+    om = np.linspace(0.1, 2.0, 20)
+    orig = res(om, ["P1"] * 10 + ["QP"] * 4 + ["C"] * 6, [0.0] * 14 + [0.2] * 6)
+    therm = res(om[om <= 0.6], ["P1"] * int(np.sum(om <= 0.6)), [0.0] * int(np.sum(om <= 0.6)))
+    tq = res([100.0, 200.0, 300.0], ["P1", "QP", "P1"], [0, 0, 0])
+    results = {"omega_original": orig, "torque_original": tq, "torque_rich_original": tq}
+    for rd in READINGS:
+        results.update({f"omega_{rd}": therm, f"torque_{rd}": tq, f"torque_rich_{rd}": tq})
+    dyn = SimpleNamespace(results=results, omega_rich=0.5)
+    by_id = {r.id: r for r in dynamics_claims(dyn, "physical")}
+    for cid in ("N1", "N2", "N3", "N4"):
+        assert by_id[cid].verdict == "inconclusive", cid

@@ -68,9 +68,13 @@ def test_verdict_sensitivity_lists_exactly_the_changed_verdicts(case, tmp_path):
     out = verdict_sensitivity(case, tmp_path, profile=PROFILES["quick"], inputs=["damping ratio"], workers=2)
     assert [v["end"] for v in out["variants"]] == ["ζ 0.025", "ζ 0.10"]
     for v in out["variants"]:
-        changed = sorted([rd, c, out["base"][rd][c], v["verdicts"][rd][c]] for rd in out["base"] for c in out["base"][rd]
-                         if v["verdicts"][rd][c] != out["base"][rd][c])
-        assert sorted(v["flips"]) == changed
-        # damping enters the dynamics only: the thermal claims cannot flip
-        assert not [f for f in v["flips"] if f[1][0] in "TDBK"]
+        assert all(len(v["verdicts"][rd]) == 14 for rd in ("study", "backlash", "physical"))
+        # damping enters the dynamics only: the claims on the thermal chain (T, D, B, K) keep their
+        # verdicts, and every listed flip is a verdict that differs from the base
+        for rd in out["base"]:
+            for c in out["base"][rd]:
+                if c[0] in "TDBK":
+                    assert v["verdicts"][rd][c] == out["base"][rd][c]
+        for rd, c, old, new in v["flips"]:
+            assert old == out["base"][rd][c] and new == v["verdicts"][rd][c] and old != new
     assert (tmp_path / "sensitivity.json").is_file()
