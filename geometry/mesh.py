@@ -137,10 +137,11 @@ def mesh_quality(mesh) -> MeshQuality:
                        float(area.sum()))
 
 
-def gear_mesh(gearset, gear: str, size_factor: float = 1.0, *, near_size_coef: float = 0.1,
-              far_size_coef: float = 0.5, shaper_teeth: int | None = None,
-              outline_refine: float = 2.0):
-    """First-order triangle mesh of one whole gear with named boundaries.
+def gear_mesh(gearset, gear: str, size_factor: float = 1.0, sector: bool = False, *,
+              near_size_coef: float = 0.1, far_size_coef: float = 0.5,
+              shaper_teeth: int | None = None, outline_refine: float = 2.0,
+              from_sector: bool = True):
+    """First-order triangle mesh of one whole gear, or of one tooth pitch, with named boundaries.
 
     Parameters
     ----------
@@ -149,6 +150,12 @@ def gear_mesh(gearset, gear: str, size_factor: float = 1.0, *, near_size_coef: f
     size_factor : float
         Scales every element size (convergence studies); 1 → about m/10 at the flanks and m/2
         away from the teeth.
+    sector : bool
+        One tooth pitch −π/z ≤ θ ≤ π/z (tooth 0 and half a tooth space on either side) with the
+        boundaries ``drive_flank``, ``coast_flank``, ``tip``, ``root`` (both half spaces), their
+        ``<piece>_0`` copies, ``bore`` / ``outer``, and the radial cuts ``cut_start``
+        (θ = −π/z) and ``cut_end`` (θ = +π/z), whose nodes are those of ``cut_start`` rotated by
+        2π/z (see :mod:`planetherm.geometry.mesh_sector`).
     near_size_coef, far_size_coef : float
         Element sizes near/far from the teeth as multiples of the module (before ``size_factor``).
     shaper_teeth : int, optional
@@ -157,19 +164,36 @@ def gear_mesh(gearset, gear: str, size_factor: float = 1.0, *, near_size_coef: f
     outline_refine : float
         Density of the outline sample points that define each gmsh spline (2 → 32 per flank,
         20 per fillet; the mesh nodes then lie within 10 nm of the exact involute).
+    from_sector : bool
+        Whole gear only: build it as z rotated copies of the meshed sector merged at the cuts
+        (:mod:`planetherm.geometry.mesh_merge`; the default, ~z times faster) instead of meshing
+        the whole outline with gmsh. Either way the element sizes follow :func:`mesh_sizes`.
 
     Returns
     -------
     skfem.MeshTri
         Nodes in m, in the gear's own frame (tooth 0 on +x); ``mesh.boundaries`` as in the module
-        notes.
+        notes (and the cuts for a sector).
     """
     if gear not in ("sun", "planet", "ring"):
         raise InputError("gear", gear, "one of 'sun', 'planet', 'ring'")
+    for name, flag in (("sector", sector), ("from_sector", from_sector)):
+        if not isinstance(flag, (bool, np.bool_)):
+            raise InputError(name, flag, "True or False")
     sizes = mesh_sizes(gearset, gear, size_factor, near_size_coef=near_size_coef,
                        far_size_coef=far_size_coef)
-    outline = gear_outline(gearset, gear, refine=outline_refine, shaper_teeth=shaper_teeth)
     circle_name, circle_r = ("outer" if gear == "ring" else "bore"), _circle_radius(gearset, gear)
+    if sector or from_sector:
+        from .mesh_merge import merge_sectors, sector_to_skfem
+        from .mesh_sector import run_gmsh_sector, sector_outline
+
+        pieces, z, _ = sector_outline(gearset, gear, refine=outline_refine,
+                                      shaper_teeth=shaper_teeth)
+        p, t, curve_elems, pairs = run_gmsh_sector(pieces, z, circle_r, circle_name, sizes,
+                                                   f"planetherm_{gear}_sector")
+        mesh, pairs, halves = sector_to_skfem(p, t, curve_elems, circle_name, pairs)
+        return mesh if sector else merge_sectors(mesh, pairs, halves, z, circle_name)
+    outline = gear_outline(gearset, gear, refine=outline_refine, shaper_teeth=shaper_teeth)
     p, t, curve_elems = _run_gmsh(outline, circle_r, sizes, f"planetherm_{gear}")
     return _to_skfem(p, t, curve_elems, circle_name, outline.z)
 
