@@ -9,12 +9,15 @@ Front doors
 solve_heat(mesh, conductivity, bcs, end_faces=None, order=1, ...) -> HeatSolution
 solve_thermoelastic(mesh, temperature, material, fixed=(), plane="stress", t_ref=None, ...)
     -> ThermoelasticSolution
+Periodicity(angle_rad, source, image): solve on one sector of a cyclically symmetric body
+    (``periodicity=`` of both solvers; fields then evaluate anywhere on the whole body)
 sample_along(field, points), profile_along(field, points, ...) -> Profile
 write_vtu(path, heat=None, elastic=None), write_xdmf(...)  (meshio, imported lazily)
 """
 from .boundary import Convection, EndFaces, FixedDisplacement, FixedTemperature, HeatFlux
 from .heat import HeatBalance, HeatSolution, solve_heat
 from .material import ElasticMaterial
+from .periodic import Periodicity
 from .sampling import Profile, line_points, profile_along, sample_along
 from .solvers import DIRECT_MAX_DOFS, SolverError, SolverReport, solve_linear
 from .thermoelastic import ThermoelasticSolution, solve_thermoelastic
@@ -35,7 +38,7 @@ def write_xdmf(path, heat=None, elastic=None, **kwargs):
 __all__ = [
     "solve_heat", "HeatSolution", "HeatBalance",
     "HeatFlux", "Convection", "FixedTemperature", "EndFaces", "FixedDisplacement",
-    "solve_thermoelastic", "ThermoelasticSolution", "ElasticMaterial",
+    "solve_thermoelastic", "ThermoelasticSolution", "ElasticMaterial", "Periodicity",
     "solve_linear", "SolverError", "SolverReport", "DIRECT_MAX_DOFS",
     "sample_along", "profile_along", "line_points", "Profile",
     "write_vtu", "write_xdmf",

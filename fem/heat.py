@@ -26,6 +26,7 @@ from skfem import ElementTriP1, ElementTriP2, FacetBasis, MeshTri1, asm
 from . import assembly, forms
 from .boundary import Convection, EndFaces, FixedTemperature, HeatFlux, boundary_facets
 from .coefficients import at_points, at_quadrature
+from .periodic import PeriodicConstraint, PeriodicField, Periodicity
 from .points import FEField, PointLocator
 from .solvers import SolverError, SolverReport, release_cache, solve_linear
 
@@ -144,6 +145,9 @@ class HeatSolution:
         Linear solves performed (1 for constant conductivity).
     solver : SolverReport
         Report of the last linear solve.
+    periodicity : Periodicity or None
+        Set when the mesh is one sector of a cyclically symmetric body: the field methods then
+        accept points anywhere on the whole body (rotated into the sector).
     """
 
     mesh: object
@@ -154,10 +158,14 @@ class HeatSolution:
     picard_iterations: int
     solver: SolverReport
     conductivity: object = field(repr=False)
+    periodicity: Optional[Periodicity] = None
 
     @cached_property
     def field(self) -> FEField:
-        return FEField(self.basis, self.dofs, PointLocator(self.mesh, self.basis.mapping))
+        f = FEField(self.basis, self.dofs, PointLocator(self.mesh, self.basis.mapping))
+        if self.periodicity is not None:
+            return PeriodicField(f, self.periodicity, False, self.mesh)
+        return f
 
     def temperature(self, points, outside: str = "nearest") -> np.ndarray:
         """T [K] at ``points`` (2, N) [m]; see :meth:`PointLocator.locate`."""
@@ -226,7 +234,8 @@ def solve_heat(mesh, conductivity, bcs: Sequence, end_faces: Optional[EndFaces] 
                order: int = 1, source=None, solver: str = "auto",
                picard_tol_k: float = 1e-8, picard_max_iter: int = 100,
                initial_temperature_k: Optional[float] = None,
-               intorder: Optional[int] = None, rtol: float = 1e-10) -> HeatSolution:
+               intorder: Optional[int] = None, rtol: float = 1e-10,
+               periodicity: Optional[Periodicity] = None) -> HeatSolution:
     """Solve steady plane heat conduction on a named-boundary triangular mesh.
 
     Equations: module docstring; end-face sink 2 h_f (T - T_f)/b after
@@ -264,6 +273,10 @@ def solve_heat(mesh, conductivity, bcs: Sequence, end_faces: Optional[EndFaces] 
         (the heat balance closes independently of it: the AMG solution is
         corrected so that the residuals sum to zero, see
         :func:`planetherm.fem.solvers.solve_linear`).
+    periodicity : Periodicity, optional
+        The mesh is one sector of a cyclically symmetric body: T on the ``image`` cut equals T
+        on the ``source`` cut (image dofs eliminated, :mod:`planetherm.fem.periodic`); the
+        cuts carry no boundary condition. The data must be the same in every sector.
 
     Returns
     -------
@@ -342,6 +355,15 @@ def solve_heat(mesh, conductivity, bcs: Sequence, end_faces: Optional[EndFaces] 
         raise ValueError("the heat problem is singular: give at least one Convection, "
                          "FixedTemperature or EndFaces (pure-flux problems have no unique T)")
 
+    con = None
+    D_solve, x_solve, f_solve = D_all, x_fixed[D_all], f_lin
+    if periodicity is not None:
+        if not isinstance(periodicity, Periodicity):
+            raise TypeError(f"periodicity must be a Periodicity; got {periodicity!r}")
+        con = PeriodicConstraint(basis, periodicity)
+        D_solve, x_solve = con.reduce_fixed(D_all, x_fixed[D_all])
+        f_solve = con.reduce_vector(f_lin)
+
     # Picard iteration on k(T) (a single pass for constant k).
     T = np.full(n, _initial_temperature(bcs, end_faces, initial_temperature_k))
     T[D_all] = x_fixed[D_all]
@@ -355,9 +377,16 @@ def solve_heat(mesh, conductivity, bcs: Sequence, end_faces: Optional[EndFaces] 
                  else asm(forms.conduction, basis, k=kq))
             if A_lin is not None:
                 A = A + A_lin
-            T_new, report = solve_linear(A, f_lin, D_all, x_fixed[D_all], solver=solver,
-                                         rtol=rtol, x0=T if iterations > 1 else None,
-                                         amg_cache=amg_cache)
+            if con is None:
+                T_new, report = solve_linear(A, f_lin, D_all, x_fixed[D_all], solver=solver,
+                                             rtol=rtol, x0=T if iterations > 1 else None,
+                                             amg_cache=amg_cache)
+            else:
+                T_r, report = solve_linear(con.reduce_matrix(A), f_solve, D_solve, x_solve,
+                                           solver=solver, rtol=rtol,
+                                           x0=T[con.kept] if iterations > 1 else None,
+                                           amg_cache=amg_cache)
+                T_new = con.expand(T_r)
             change = float(np.max(np.abs(T_new - T)))
             T = T_new
             if not callable(spec) or change <= picard_tol_k:
@@ -387,9 +416,14 @@ def solve_heat(mesh, conductivity, bcs: Sequence, end_faces: Optional[EndFaces] 
     if D_all.size:
         r = A @ T - f_lin
         counted = np.zeros(n, dtype=bool)
+        if con is not None:
+            # reactions of the reduced system: an image dof's reaction adds to its source's
+            r = np.zeros(n)
+            r[con.kept] = con.reduce_vector(A @ T - f_lin)
+            counted[con.image_dofs] = True
         for name, D in fixed_sets:
             mine = D[~counted[D]]
             counted[mine] = True
             fixed_out[name] = fixed_out.get(name, 0.0) - float(r[mine].sum())
     balance = HeatBalance(flux_in, convected, fixed_out, sink_out, src)
-    return HeatSolution(mesh, basis, T, order, balance, iterations, report, spec)
+    return HeatSolution(mesh, basis, T, order, balance, iterations, report, spec, periodicity)

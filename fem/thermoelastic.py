@@ -25,6 +25,13 @@ vanish,
 
 identical to the Lagrange-multiplier formulation with those constraints
 (whose multipliers vanish for a self-equilibrated load).
+
+Cyclic symmetry (``periodicity``, :mod:`planetherm.fem.periodic`): on one sector of a body that
+repeats under rotation, u on the image cut is the rotation of u on the source cut (image dofs
+eliminated). A translation is not cyclically symmetric, so a free sector keeps only the rigid
+rotation about the centre: one tangential dof is pinned and that rotation is then projected out,
+``int (x - x_c) x u dA = 0`` over the sector, which is the whole body's condition (its centroid
+is the centre and its mean displacement vanishes by symmetry) divided by the number of sectors.
 """
 from __future__ import annotations
 
@@ -41,8 +48,10 @@ from .boundary import FixedDisplacement, boundary_facets
 from .coefficients import at_points
 from .heat import HeatSolution, _check_mesh, interpolate_scalar, lagrange_element
 from .material import poisson_ratio, thermal_expansion, youngs_modulus
+from .periodic import PeriodicField, Periodicity
 from .points import FEField, PointLocator
-from .solvers import SolverReport, solve_linear
+from .rigid import solve_full, solve_periodic
+from .solvers import SolverReport
 
 __all__ = ["solve_thermoelastic", "ThermoelasticSolution", "PLANES", "lame_parameters"]
 
@@ -178,6 +187,9 @@ class ThermoelasticSolution:
     pin_reaction_relative : float
         ``||reactions at the pins|| / ||load||`` (≈ 0 when free expansion is
         unrestrained); 0 when ``rigid_body == "fixed"``.
+    periodicity : Periodicity or None
+        Set for a sector of a cyclically symmetric body: displacement, strain and
+        stress methods then accept points anywhere on the whole body.
     """
 
     mesh: object
@@ -191,10 +203,14 @@ class ThermoelasticSolution:
     solver: SolverReport = None
     rigid_body: str = "fixed"
     pin_reaction_relative: float = 0.0
+    periodicity: Optional[Periodicity] = None
 
     @cached_property
     def field(self) -> FEField:
-        return FEField(self.basis, self.dofs, PointLocator(self.mesh, self.basis.mapping))
+        f = FEField(self.basis, self.dofs, PointLocator(self.mesh, self.basis.mapping))
+        if self.periodicity is not None:
+            return PeriodicField(f, self.periodicity, True, self.mesh)
+        return f
 
     # -- displacement -------------------------------------------------------
     def displacement(self, points, outside: str = "nearest") -> np.ndarray:
@@ -327,7 +343,8 @@ def solve_thermoelastic(mesh, temperature, material, fixed: Sequence = (),
                         plane: str = "stress", t_ref: Optional[float] = None,
                         order: Optional[int] = None, body_force=None,
                         solver: str = "auto", rtol: float = 1e-8,
-                        intorder: Optional[int] = None) -> ThermoelasticSolution:
+                        intorder: Optional[int] = None,
+                        periodicity: Optional[Periodicity] = None) -> ThermoelasticSolution:
     """Solve plane thermoelasticity for a temperature field.
 
     Equations and rigid-body treatment: module docstring.
@@ -356,6 +373,9 @@ def solve_thermoelastic(mesh, temperature, material, fixed: Sequence = (),
         CG tolerance for the AMG solver.
     intorder : int, optional
         Quadrature order (default 2 * order).
+    periodicity : Periodicity, optional
+        The mesh is one sector of a cyclically symmetric body; u on the
+        ``image`` cut = Q(angle) u on the ``source`` cut (module docstring).
 
     Returns
     -------
@@ -408,34 +428,14 @@ def solve_thermoelastic(mesh, temperature, material, fixed: Sequence = (),
             x_fixed[Dc] = at_points(value, basis.doflocs[:, Dc],
                                     f"FixedDisplacement({fx.boundary!r}).u{'xy'[c]}")
     D_all = np.nonzero(~np.isnan(x_fixed))[0]
-    rigid = "fixed"
-    pins = None
-    if D_all.size == 0:
-        rigid = "mean-motion free"
-        p = basis.doflocs[:, basis.nodal_dofs[0]]  # vertex positions (also for MeshTri2)
-        a = int(np.argmin(np.sum((p - center[:, None]) ** 2, axis=0)))
-        d = p - p[:, [a]]
-        b = int(np.argmax(np.sum(d ** 2, axis=0)))
-        cb = 1 if abs(d[0, b]) >= abs(d[1, b]) else 0
-        nd = basis.nodal_dofs
-        pins = np.array([nd[0, a], nd[1, a], nd[cb, b]])
-        D_all = pins
-        x_fixed[pins] = 0.0
-
-    u, report = solve_linear(K, f, D_all, x_fixed[D_all], solver=solver,
-                             near_nullspace=R, block_size=2, rtol=rtol)
-    pin_rel = 0.0
-    if pins is not None:
-        reaction = (K @ u - f)[pins]
-        fnorm = np.linalg.norm(f)
-        pin_rel = float(np.linalg.norm(reaction) / fnorm) if fnorm > 0 else 0.0
-        # project out the rigid motion: int r_i . (u - R c) dA = 0, i = 1..3
-        rq = np.zeros((3,) + xq.shape)
-        rq[0, 0] = 1.0
-        rq[1, 1] = 1.0
-        rq[2, 0] = -(xq[1] - center[1])
-        rq[2, 1] = xq[0] - center[0]
-        C = np.array([asm(forms.rigid_mode_moment, basis, r=rq[i]) for i in range(3)])
-        u = u - R @ np.linalg.solve(C @ R, C @ u)
+    if periodicity is not None:
+        if not isinstance(periodicity, Periodicity):
+            raise TypeError(f"periodicity must be a Periodicity; got {periodicity!r}")
+        u, report, rigid, pin_rel = solve_periodic(basis, comp, K, f, D_all, x_fixed, R,
+                                                    periodicity, solver, rtol)
+    else:
+        u, report, rigid, pin_rel = solve_full(basis, K, f, D_all, x_fixed, R, center, xq,
+                                                solver, rtol)
     return ThermoelasticSolution(mesh, basis, u, order, plane, float(t_ref), material, temp,
-                                 report, rigid, pin_rel)
+                                 report, rigid, pin_rel, periodicity)
+

@@ -1,0 +1,102 @@
+"""Cyclic symmetry: a one-tooth sector with rotational periodicity equals the whole gear.
+
+Reference: the whole-gear FE solution on the mesh built from the rotated sector
+(planetherm.geometry.mesh_merge: the same nodes and triangles, tooth by tooth). For loads that are
+the same on every tooth the exact discrete solution of the whole gear is cyclically symmetric
+(Zienkiewicz, Taylor & Zhu, The Finite Element Method, 7th ed., vol. 1, §9.11), so the sector
+solution, rotated onto every tooth, must reproduce it to the linear-solver round-off; both are
+solved directly (SuperLU) here. A defect in the elimination matrix, the rotation of vectors or
+gradients, the rigid-rotation removal or the sampling by rotation shows up as O(1) differences.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from planetherm import fem
+from planetherm.errors import InputError
+from planetherm.fem.periodic import Periodicity
+from planetherm.geometry.gearset import GearSet
+from planetherm.geometry.mesh import gear_mesh
+
+GS = GearSet()
+STEEL = fem.ElasticMaterial(207e9, 0.3, 11.5e-6, reference_temperature_k=293.15)
+# sector = whole gear to this relative accuracy (issue 10, "Must show")
+REL = 1e-6
+
+
+def _bcs(wall):
+    # a flank flux that varies along the flank, convection on tips, roots and the wall
+    return [fem.HeatFlux("drive_flank", lambda x: 2e5 * (1 + 10 * np.hypot(*x))),
+            fem.HeatFlux("coast_flank", 5e4),
+            fem.Convection("tip", 500.0, 343.15), fem.Convection("root", 300.0, 343.15),
+            fem.Convection(wall, 100.0, 320.0)]
+
+
+def _pair(gear, order):
+    sf = 2.0 if order == 1 else 3.0
+    return gear_mesh(GS, gear, sf, sector=True), gear_mesh(GS, gear, sf)
+
+
+CASES = [("sun", 1), ("planet", 1), ("ring", 1),
+         pytest.param("sun", 2), pytest.param("planet", 2, marks=pytest.mark.slow),
+         pytest.param("ring", 2, marks=pytest.mark.slow)]
+
+
+@pytest.mark.parametrize("gear,order", CASES)
+def test_sector_equals_the_whole_gear(gear, order):
+    sector, full = _pair(gear, order)
+    z = GS.teeth(gear)
+    wall = "outer" if gear == "ring" else "bore"
+    per = Periodicity(2 * math.pi / z, "cut_start", "cut_end")
+    ends = fem.EndFaces(0.03, 150.0, 343.15)
+    hs = fem.solve_heat(sector, 46.0, _bcs(wall), end_faces=ends, order=order, periodicity=per,
+                        solver="direct")
+    hf = fem.solve_heat(full, 46.0, _bcs(wall), end_faces=ends, order=order, solver="direct")
+    # heat balance of the sector closes like the whole gear's (issue 10: <= 1e-9)
+    assert hs.balance.relative_imbalance <= 1e-9
+    # the sector's heat input is 1/z of the whole gear's
+    assert hs.balance.heat_in * z == pytest.approx(hf.balance.heat_in, rel=1e-12)
+    x = hf.basis.doflocs                               # every dof of the whole gear, all teeth
+    rise = np.abs(hf.dofs - 293.15).max()
+    assert np.abs(hs.temperature(x) - hf.dofs).max() <= REL * rise
+    # gradients (rotated with the sector) at element centroids on every tooth, where the
+    # P1/P2 gradient is single-valued
+    c = full.p[:, full.t].mean(axis=1)[:, ::5]
+    g_f = hf.temperature_gradient(c)
+    assert np.abs(hs.temperature_gradient(c) - g_f).max() <= REL * np.abs(g_f).max()
+
+    fixed = ("outer",) if gear == "ring" else ()
+    es = fem.solve_thermoelastic(sector, hs, STEEL, fixed=fixed, periodicity=per, solver="direct")
+    ef = fem.solve_thermoelastic(full, hf, STEEL, fixed=fixed, solver="direct")
+    assert es.rigid_body == ef.rigid_body
+    if not fixed:   # self-equilibrated thermal load: the pinned dof carries no reaction
+        assert es.pin_reaction_relative < 1e-9
+    xe = ef.basis.doflocs[:, ef.basis.nodal_dofs[0]] if order == 1 else x
+    u_f = ef.displacement(xe)
+    assert np.abs(es.displacement(xe) - u_f).max() <= REL * np.abs(u_f).max()
+    # stress needs the rotated displacement gradient
+    s_f = ef.stress(c)
+    assert np.abs(es.stress(c) - s_f).max() <= REL * np.abs(s_f).max()
+
+
+def test_free_sector_removes_only_the_rotation():
+    # A uniform temperature rise on a free body: u = alpha dT x exactly (Timoshenko & Goodier
+    # §150, plane stress), which has no rotation; the sector must give it, mean rotation zero.
+    sector = gear_mesh(GS, "sun", 3.0, sector=True)
+    per = Periodicity(2 * math.pi / 24, "cut_start", "cut_end")
+    es = fem.solve_thermoelastic(sector, 393.15, STEEL, periodicity=per, solver="direct")
+    p = sector.p
+    exact = 11.5e-6 * 100.0 * p
+    assert np.abs(es.nodal_displacement - exact).max() <= 1e-9 * np.abs(exact).max()
+
+
+def test_periodicity_input_is_checked():
+    with pytest.raises(InputError, match="angle_rad"):
+        Periodicity(1.0, "cut_start", "cut_end")           # 2π/1 is not an integer count
+    with pytest.raises(InputError, match="image"):
+        Periodicity(math.pi / 12, "cut_start", "cut_start")
+    sector = gear_mesh(GS, "sun", 3.0, sector=True)
+    wrong = Periodicity(2 * math.pi / 12, "cut_start", "cut_end")   # not the sector's angle
+    with pytest.raises(ValueError, match="rotated"):
+        fem.solve_heat(sector, 46.0, [fem.Convection("tip", 100.0, 300.0)], periodicity=wrong)
