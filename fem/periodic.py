@@ -30,7 +30,8 @@ from planetherm.errors import InputError
 
 from .boundary import boundary_facets
 
-__all__ = ["Periodicity", "PeriodicConstraint", "PeriodicField"]
+__all__ = ["Periodicity", "PeriodicConstraint", "PeriodicField", "vertex_pairs",
+           "rotate_tensor"]
 
 
 @dataclass(frozen=True)
@@ -80,6 +81,30 @@ class Periodicity:
 def _rotation(angle):
     c, s = np.cos(angle), np.sin(angle)
     return np.array([[c, -s], [s, c]])
+
+
+def vertex_pairs(mesh, periodicity: Periodicity):
+    """Mesh vertices (image, source) of the two cuts, image = source rotated by the angle."""
+    from scipy.spatial import cKDTree
+
+    per = periodicity
+    src = np.unique(mesh.facets[:, boundary_facets(mesh, per.source)])
+    img = np.unique(mesh.facets[:, boundary_facets(mesh, per.image)])
+    c = np.asarray(per.center_m)[:, None]
+    rot = _rotation(per.angle_rad) @ (mesh.p[:, src] - c) + c
+    d, j = cKDTree(mesh.p[:, img].T).query(rot.T)
+    if src.size != img.size or d.max() > 1e-9 * float(np.ptp(mesh.p, axis=1).max()):
+        raise ValueError(f"periodicity: the vertices of {per.image!r} are not those of "
+                         f"{per.source!r} rotated by {per.angle_rad:.6g} rad")
+    return img[j], src
+
+
+def rotate_tensor(sxx, syy, sxy, angle):
+    """In-plane components of Q σ Qᵀ, Q the rotation by ``angle`` [rad]."""
+    c, s = np.cos(angle), np.sin(angle)
+    return (c * c * sxx + s * s * syy - 2 * c * s * sxy,
+            s * s * sxx + c * c * syy + 2 * c * s * sxy,
+            c * s * (sxx - syy) + (c * c - s * s) * sxy)
 
 
 class PeriodicConstraint:

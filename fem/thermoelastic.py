@@ -48,7 +48,7 @@ from .boundary import FixedDisplacement, boundary_facets
 from .coefficients import at_points
 from .heat import HeatSolution, _check_mesh, interpolate_scalar, lagrange_element
 from .material import poisson_ratio, thermal_expansion, youngs_modulus
-from .periodic import PeriodicField, Periodicity
+from .periodic import PeriodicField, Periodicity, rotate_tensor, vertex_pairs
 from .points import FEField, PointLocator
 from .rigid import solve_full, solve_periodic
 from .solvers import SolverReport
@@ -300,15 +300,31 @@ class ThermoelasticSolution:
         return self.dofs[self.basis.nodal_dofs]
 
     def nodal_stress(self) -> dict:
-        """Vertex-averaged stress [Pa]: keys sxx, syy, sxy, szz, von_mises."""
+        """Vertex-averaged stress [Pa]: keys sxx, syy, sxy, szz, von_mises (on the sector's
+        vertices for a periodic solution, cut vertices averaged over both sides)."""
         _, _, grad = self.field.on_element_vertices()  # (2, 2, nelems, 3)
         T = self.temperature.at_element_vertices()     # (nelems, 3)
         s = self._stress_from(grad.reshape(2, 2, -1), T.reshape(-1))
         idx = self.mesh.t.T.reshape(-1)
-        count = np.bincount(idx, minlength=self.mesh.nvertices)
-        out = {}
-        for name, comp in zip(("sxx", "syy", "sxy", "szz"), s):
-            out[name] = np.bincount(idx, weights=comp, minlength=self.mesh.nvertices) / count
+        count = np.bincount(idx, minlength=self.mesh.nvertices).astype(float)
+        sums = {name: np.bincount(idx, weights=comp, minlength=self.mesh.nvertices)
+                for name, comp in zip(("sxx", "syy", "sxy", "szz"), s)}
+        if self.periodicity is not None:
+            # a cut vertex averages the elements on both sides: the image side's stress is the
+            # rotated source side's (sector of a cyclically symmetric body)
+            img, src = vertex_pairs(self.mesh, self.periodicity)
+            a = self.periodicity.angle_rad
+            back = rotate_tensor(sums["sxx"][img], sums["syy"][img], sums["sxy"][img], -a)
+            for name, extra in zip(("sxx", "syy", "sxy"), back):
+                sums[name][src] += extra
+            sums["szz"][src] += sums["szz"][img]
+            count[src] += count[img]
+            fwd = rotate_tensor(sums["sxx"][src], sums["syy"][src], sums["sxy"][src], a)
+            for name, val in zip(("sxx", "syy", "sxy"), fwd):
+                sums[name][img] = val
+            sums["szz"][img] = sums["szz"][src]
+            count[img] = count[src]
+        out = {name: sums[name] / count for name in ("sxx", "syy", "sxy", "szz")}
         out["von_mises"] = _von_mises(np.array([out["sxx"], out["syy"], out["sxy"], out["szz"]]))
         return out
 

@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.spatial import cKDTree
 
 from planetherm import fem
 from planetherm.errors import InputError
@@ -78,6 +79,12 @@ def test_sector_equals_the_whole_gear(gear, order):
     # stress needs the rotated displacement gradient
     s_f = ef.stress(c)
     assert np.abs(es.stress(c) - s_f).max() <= REL * np.abs(s_f).max()
+    # vertex-averaged von Mises (cut vertices average both sides): the same maximum
+    vm_s, vm_f = es.nodal_stress()["von_mises"], ef.nodal_stress()["von_mises"]
+    assert vm_s.max() == pytest.approx(vm_f.max(), rel=REL)
+    dist, nearest = cKDTree(full.p.T).query(sector.p.T)   # sector vertices = tooth 0's
+    assert dist.max() < 1e-15
+    assert np.abs(vm_s - vm_f[nearest]).max() <= REL * vm_f.max()
 
 
 def test_free_sector_removes_only_the_rotation():
