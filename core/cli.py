@@ -122,7 +122,7 @@ def cmd_compare(args) -> int:
     from planetherm.validation.compare import run_compare
 
     case = _case(args)
-    print(f"report: {run_compare(case, Path(args.output), size_factor=args.size_factor)}")
+    print(f"report: {run_compare(case, Path(args.output), size_factor=args.size_factor, full=args.full)}")
     return 0
 
 
@@ -176,6 +176,8 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--workers", type=int, default=None, help="local worker processes (default: CPU count)")
     sp = add("compare", cmd_compare, "FE against analytic thermal deformation along the meshing line")
     sp.add_argument("--size-factor", type=float, default=1.0)
+    sp.add_argument("--full", action="store_true",
+                    help="also solve the whole gears and show that they agree with the sector models")
     sp.add_argument("-o", "--output", default="planetherm-compare")
     sp = add("meshstudy", cmd_meshstudy, "mesh-convergence study: observed order, Richardson, GCI")
     sp.add_argument("--size-factors", default="2.0,1.41,1.0", help="comma-separated, coarse to fine")

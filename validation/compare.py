@@ -22,7 +22,7 @@ from planetherm.validation.report_html import Report, docstring_paragraphs
 from planetherm.validation.thermal_chain import LOADED_FLANKS, ChainSettings
 from planetherm.validation.thermal_sweep import build_meshes, thermal_point
 
-__all__ = ["deformation_rows", "deformation_panels", "run_compare", "FLANK_TITLES"]
+__all__ = ["deformation_rows", "deformation_panels", "run_compare", "FLANK_TITLES", "sector_rows"]
 
 FLANK_TITLES = {("sun", "drive_flank"): "sun (planet side)",
                 ("planet", "drive_flank"): "planet, sun-side flank",
@@ -78,14 +78,50 @@ def deformation_panels(res: dict) -> list[dict]:
     return panels
 
 
-def run_compare(case, outdir: Path, size_factor: float = 1.0, cache_dir=None) -> Path:
-    """Write the compare report (HTML + figures + npz) into ``outdir``; return the HTML path."""
+#: Figures of the chain compared between the sector model and the whole gears (``--full``):
+#: scalars, and the maxima of the per-position arrays along the lines of action.
+SECTOR_KEYS = ([f"T_{g}_{w}" for g in ("sun", "planet", "ring") for w in ("pitch", "max", "flank_mean")]
+               + ["T_sun_bore", "T_planet_bore", "T_ring_outer"]
+               + [f"fe_ur_{g}_tip" for g in ("sun", "planet", "ring")]
+               + [f"von_mises_{g}_max_pa" for g in ("sun", "planet", "ring")]
+               + [f"heat_in_{g}_w_per_m" for g in ("sun", "planet", "ring")]
+               + [f"{k}_{m}" for m in ("sp", "pr") for k in ("dj", "kc", "contact_T", "delta_t")])
+
+
+def sector_rows(sector: dict, full: dict) -> list[list]:
+    """Rows (figure, sector value, whole-gear value, relative difference) for :data:`SECTOR_KEYS`."""
+    rows = []
+    for key in SECTOR_KEYS:
+        a, b = np.asarray(sector[key], dtype=float), np.asarray(full[key], dtype=float)
+        if a.ndim:  # per-position arrays: the largest magnitude and the largest difference
+            va, vb = float(a[np.argmax(np.abs(a))]), float(b[np.argmax(np.abs(b))])
+            diff = float(np.max(np.abs(a - b)) / max(np.max(np.abs(b)), 1e-300))
+            key = f"max |{key}|"
+        else:
+            va, vb = float(a), float(b)
+            diff = abs(va - vb) / max(abs(vb), 1e-300)
+        rows.append([key, va, vb, diff])
+    return rows
+
+
+def run_compare(case, outdir: Path, size_factor: float = 1.0, cache_dir=None, full: bool = False) -> Path:
+    """Write the compare report (HTML + figures + npz) into ``outdir``; return the HTML path.
+
+    The chain runs on sector models (one tooth pitch, cyclic symmetry); ``full`` runs it on the
+    whole gears as well and reports how the two agree.
+    """
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     settings = ChainSettings(size_factor=size_factor)
     cache = Cache(cache_dir if cache_dir is not None else outdir / "cache")
     op = case.operating_point
-    res = thermal_point(case, op, settings, cache, lambda: build_meshes(case.gearset, size_factor))
+    res = thermal_point(case, op, settings, cache,
+                        lambda: build_meshes(case.gearset, size_factor, sector=settings.sector))
+    whole = None
+    if full:
+        s_full = ChainSettings(size_factor=size_factor, sector=False)
+        whole = thermal_point(case, op, s_full, cache,
+                              lambda: build_meshes(case.gearset, size_factor, sector=False))
     np.savez(outdir / "compare.npz", **{k: np.asarray(v) for k, v in res.items()})
     png = figures.deformation_comparison(deformation_panels(res), outdir, "deformation_fe_vs_analytic")
     rep = Report("planetherm — FE against analytic thermal deformation",
@@ -98,6 +134,13 @@ def run_compare(case, outdir: Path, size_factor: float = 1.0, cache_dir=None) ->
               caption="Flank-normal thermal displacement (toward the mate), FE vs analytic; relative to the FE maximum")
     rep.figure(png, "Thermal deformation along the loaded flanks, root → tip (the study's Fig. 7 is the ring panel)",
                svg_path=png.with_suffix(".svg"))
+    if whole is not None:
+        rows = sector_rows(res, whole)
+        rep.section("Sector model against the whole gears")
+        rep.text("Every gear is solved on one tooth pitch with rotational periodicity (the flank loads "
+                 "are the same on every tooth) and, here, also on the whole gear built from the same "
+                 f"rotated sector mesh. Largest relative difference: {max(r[3] for r in rows):.2e}.")
+        rep.table(["figure (SI)", "sector", "whole gear", "relative difference"], rows, fmt="{:.6g}")
     rep.section("Temperatures")
     rep.table(["gear", ("pitch circle", "°C"), ("max", "°C"), ("flank mean", "°C")],
               [[g, res[f"T_{g}_pitch"] - 273.15, res[f"T_{g}_max"] - 273.15, res[f"T_{g}_flank_mean"] - 273.15]

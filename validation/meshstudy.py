@@ -41,15 +41,21 @@ def key_outputs(res: dict) -> dict:
             KEY_OUTPUTS[3]: float(res["dj_sp"][-1]) * 1e6}
 
 
-def representative_size_m(meshes: dict) -> float:
-    """h = √(Σ area / Σ elements) over the gear meshes (Celik et al. 2008, eq. 1) (m)."""
+def representative_size_m(meshes: dict, copies: dict | None = None) -> float:
+    """h = √(Σ area / Σ elements) over the gear meshes (Celik et al. 2008, eq. 1) (m).
+
+    ``copies[gear]`` counts a sector mesh as that many copies (z: the whole gear it stands for).
+    """
     from planetherm.geometry.mesh import mesh_quality
 
-    q = [mesh_quality(m) for m in meshes.values()]
-    return float(np.sqrt(sum(x.area_m2 for x in q) / sum(x.n_elements for x in q)))
+    w = {g: (copies or {}).get(g, 1) for g in meshes}
+    q = {g: mesh_quality(m) for g, m in meshes.items()}
+    return float(np.sqrt(sum(w[g] * x.area_m2 for g, x in q.items())
+                         / sum(w[g] * x.n_elements for g, x in q.items())))
 
 
-def run_meshstudy(case, outdir: Path, size_factors=(2.0, 1.41, 1.0), order: int = 1, cache_dir=None) -> Path:
+def run_meshstudy(case, outdir: Path, size_factors=(2.0, 1.41, 1.0), order: int = 1, cache_dir=None,
+                  sector: bool = True) -> Path:
     """Run the study, write figures, data and ``meshstudy.html`` into ``outdir``; return its path."""
     factors = sorted((float(f) for f in size_factors), reverse=True)
     if len(factors) < 3:
@@ -59,11 +65,14 @@ def run_meshstudy(case, outdir: Path, size_factors=(2.0, 1.41, 1.0), order: int 
     cache = Cache(cache_dir if cache_dir is not None else outdir / "cache")
     op = case.operating_point
     h, values, counts = [], {k: [] for k in KEY_OUTPUTS}, []
+    copies = {g: case.gearset.teeth(g) for g in ("sun", "planet", "ring")} if sector else None
     for f in progress(factors, desc="mesh study", unit="mesh"):
-        meshes = build_meshes(case.gearset, f)
-        h.append(representative_size_m(meshes))
-        counts.append(sum(m.t.shape[1] for m in meshes.values()))
-        res = thermal_point(case, op, ChainSettings(size_factor=f, order=order), cache, lambda m=meshes: m)
+        meshes = build_meshes(case.gearset, f, sector=sector)
+        h.append(representative_size_m(meshes, copies))
+        # whole-gear-equivalent element counts (a sector stands for z teeth)
+        counts.append(sum(m.t.shape[1] * (copies or {}).get(g, 1) for g, m in meshes.items()))
+        res = thermal_point(case, op, ChainSettings(size_factor=f, order=order, sector=sector), cache,
+                            lambda m=meshes: m)
         for k, v in key_outputs(res).items():
             values[k].append(v)
     studies = {k: grid_convergence(h, values[k]) for k in KEY_OUTPUTS}

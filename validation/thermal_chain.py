@@ -62,6 +62,9 @@ class ChainSettings:
     tolerance_k, max_iterations : analytic–FE loop on the flank bulk temperatures (K).
     n_loa : contact positions along each line of action.
     te_harmonics : Fourier terms of the thermal transmission error handed to the dynamics.
+    sector : FE on one tooth pitch with rotational periodicity (the flank loads are the same on
+        every tooth), the whole-gear answer at 1/z of the cost; False meshes the whole gears.
+        :func:`thermal_chain` follows the meshes it is given (sector meshes have ``cut_start``).
     """
 
     size_factor: float = 1.0
@@ -72,6 +75,7 @@ class ChainSettings:
     max_iterations: int = 10
     n_loa: int = 41
     te_harmonics: int = 10
+    sector: bool = True
 
     def __post_init__(self):
         if not self.size_factor > 0:
@@ -104,9 +108,28 @@ def flank_samples(mesh, boundary: str):
     return mid[:, order], n[:, order], r[order]
 
 
+def _own_nodes(mesh):
+    """Mask of the nodes a sector owns: all but its ``cut_end`` nodes (copies of ``cut_start``'s),
+    so that node means over a sector equal those over the whole gear."""
+    own = np.ones(mesh.p.shape[1], dtype=bool)
+    if "cut_end" in mesh.boundaries:
+        own[np.unique(mesh.facets[:, mesh.boundaries["cut_end"]])] = False
+    return own
+
+
+def _periodicity(gs, gear, mesh):
+    """Rotational periodicity of a sector mesh (one tooth pitch), None for a whole gear."""
+    if "cut_start" not in mesh.boundaries:
+        return None
+    return fem.Periodicity(2 * np.pi / gs.teeth(gear), "cut_start", "cut_end")
+
+
 def radial_profile(mesh, nodal_values, n_bins: int = 80):
     """Azimuthal mean of nodal values in radius bins: (bin-centre radii, means), radii increasing."""
-    r = _radius(mesh.p)
+    own = _own_nodes(mesh)
+    # radii to 1 pm: nodes on a circle that falls on a bin edge (root land, bore) then land in the
+    # same bin on every tooth, whose rotated copies differ by round-off
+    r, nodal_values = np.round(_radius(mesh.p[:, own]), 12), np.asarray(nodal_values)[own]
     edges = np.linspace(r.min(), r.max(), n_bins + 1)
     idx = np.clip(np.digitize(r, edges) - 1, 0, n_bins - 1)
     cnt = np.bincount(idx, minlength=n_bins)
@@ -207,6 +230,7 @@ def _circle_temperatures(gear, gs, heat, mesh, axis):
         out[name] = float(heat.temperature(np.array([[r * np.cos(axis)], [r * np.sin(axis)]]))[0])
     wall = "outer" if gear == "ring" else "bore"
     nodes = np.unique(mesh.facets[:, mesh.boundaries[wall]])
+    nodes = nodes[_own_nodes(mesh)[nodes]]
     out[wall] = float(np.mean(heat.temperature(mesh.p[:, nodes])))
     return out
 
@@ -225,6 +249,7 @@ def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSetting
     bulk = {g: t_oil for g in GEARS}
     flanks = {g: {name: flank_samples(meshes[g], name) for name in ("drive_flank", "coast_flank")}
               for g in GEARS}
+    per = {g: _periodicity(gs, g, meshes[g]) for g in GEARS}
     history = []
     for iteration in range(1, settings.max_iterations + 1):
         t_contact_oil = float(np.mean(list(bulk.values())))
@@ -236,7 +261,7 @@ def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSetting
         for g in GEARS:
             bcs, end = _heat_problem(case, g, meshes[g], fluxes, w_s, t_oil)
             heat[g] = fem.solve_heat(meshes[g], mats[g].conductivity_w_per_m_k, bcs, end_faces=end,
-                                     order=settings.order)
+                                     order=settings.order, periodicity=per[g])
         new_bulk = {}
         for g in GEARS:
             pts = [flanks[g][name][0] for name in LOADED_FLANKS[g]]
@@ -270,7 +295,8 @@ def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSetting
             res[f"T_{g}_{where}"] = t
         res[f"T_{g}_max"] = float(h.max_temperature)
         res[f"T_{g}_flank_mean"] = bulk[g]
-        res[f"heat_in_{g}_w_per_m"] = float(h.balance.heat_in)
+        copies = per[g].n_sectors if per[g] is not None else 1  # whole gear
+        res[f"heat_in_{g}_w_per_m"] = float(h.balance.heat_in) * copies
         res[f"heat_imbalance_{g}"] = float(h.balance.relative_imbalance)
         nodal = h.temperature(meshes[g].p)
         profiles[g] = radial_profile(meshes[g], nodal - t_asm)
@@ -286,7 +312,8 @@ def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSetting
     elastic = {}
     for g in GEARS:
         fixed = (_housing_wall(eps_housing),) if g == "ring" else ()
-        elastic[g] = fem.solve_thermoelastic(meshes[g], heat[g], mats[g], fixed=fixed, plane="stress", t_ref=t_asm)
+        elastic[g] = fem.solve_thermoelastic(meshes[g], heat[g], mats[g], fixed=fixed, plane="stress", t_ref=t_asm,
+                                             periodicity=per[g])
     for g in GEARS:
         rb = gear_radii(gs, g).base_m
         for name in LOADED_FLANKS[g]:

@@ -21,8 +21,8 @@ __all__ = ["build_meshes", "ThermalSweep", "run_thermal_sweep", "run_thermal_poi
 CHAIN_VERSION = 2  # raise when thermal_chain's results change meaning (2: reference state, held ring, TE)
 
 
-def build_meshes(gearset, size_factor: float) -> dict:
-    """gmsh meshes of sun, planet and ring.
+def build_meshes(gearset, size_factor: float, sector: bool = False) -> dict:
+    """gmsh meshes of sun, planet and ring (``sector``: one tooth pitch each, periodic cuts).
 
     gmsh must run on a main thread; off it (a Dask worker runs tasks in threads) the meshes are
     built in a fresh child process and sent back (skfem meshes are plain arrays).
@@ -30,13 +30,14 @@ def build_meshes(gearset, size_factor: float) -> dict:
     import threading
 
     if threading.current_thread() is not threading.main_thread():
-        return _build_meshes_in_subprocess(gearset, size_factor)
+        return _build_meshes_in_subprocess(gearset, size_factor, sector)
     from planetherm.geometry.mesh import gear_mesh
 
-    return {g: gear_mesh(gearset, g, size_factor=size_factor) for g in ("sun", "planet", "ring")}
+    return {g: gear_mesh(gearset, g, size_factor=size_factor, sector=sector)
+            for g in ("sun", "planet", "ring")}
 
 
-def _build_meshes_in_subprocess(gearset, size_factor: float) -> dict:
+def _build_meshes_in_subprocess(gearset, size_factor: float, sector: bool = False) -> dict:
     """Run gmsh in a child interpreter (works inside daemonic Dask workers) and take the meshes
     back bit for bit (vertices, triangles and boundary facet indices in an npz, no pickle)."""
     import dataclasses
@@ -50,13 +51,14 @@ def _build_meshes_in_subprocess(gearset, size_factor: float) -> dict:
 
     code = ("import json, sys, numpy as np; from planetherm.geometry import GearSet; "
             "from planetherm.geometry.mesh import gear_mesh; a = json.loads(sys.argv[1]); "
-            "gs = GearSet(**a['gearset']); ms = {g: gear_mesh(gs, g, size_factor=a['size_factor']) "
+            "gs = GearSet(**a['gearset']); ms = {g: gear_mesh(gs, g, size_factor=a['size_factor'], sector=a['sector']) "
             "for g in ('sun', 'planet', 'ring')}; "
             "[np.savez(a['dir'] + f'/{g}.npz', p=m.p, t=m.t, **{'b:' + k: v for k, v in m.boundaries.items()}) "
             "for g, m in ms.items()]")
     out = {}
     with tempfile.TemporaryDirectory(prefix="planetherm-mesh-") as tmp:
-        spec = json.dumps({"gearset": dataclasses.asdict(gearset), "size_factor": size_factor, "dir": tmp})
+        spec = json.dumps({"gearset": dataclasses.asdict(gearset), "size_factor": size_factor,
+                           "sector": bool(sector), "dir": tmp})
         subprocess.run([sys.executable, "-c", code, spec], check=True, capture_output=True)
         for g in ("sun", "planet", "ring"):
             with np.load(Path(tmp) / f"{g}.npz", allow_pickle=False) as d:
@@ -95,17 +97,17 @@ class ThermalSweep:
         return np.vstack([np.asarray(p[key]) for p in self.points])
 
 
-_MESHES: dict = {}  # per-process mesh store of the workers: (gearset, size_factor) -> meshes
+_MESHES: dict = {}  # per-process mesh store of the workers: (gearset, size_factor, sector) -> meshes
 
 
 def _chain_job(case, op, settings, cache_root):
     """Worker: one cached chain run; meshes built once per process (gmsh on its main thread)."""
-    key = (case.gearset, settings.size_factor)
+    key = (case.gearset, settings.size_factor, settings.sector)
 
     def meshes_fn():
         if key not in _MESHES:
             _MESHES.clear()
-            _MESHES[key] = build_meshes(case.gearset, settings.size_factor)
+            _MESHES[key] = build_meshes(case.gearset, settings.size_factor, settings.sector)
         return _MESHES[key]
 
     return thermal_point(case, op, settings, Cache(cache_root), meshes_fn)

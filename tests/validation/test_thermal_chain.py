@@ -120,3 +120,20 @@ def test_stiffness_claims_read_the_stiffness_of_their_reading(result, case):
     k1 = {rd: {r.id: r for r in evaluate_claims(case, sweep, sweep, None, rd)}["K1"].verdict
           for rd in ("study", "backlash", "physical")}
     assert k1 == {"study": "holds", "backlash": "does not hold", "physical": "does not hold"}
+
+
+def test_sector_chain_equals_the_whole_gear_chain(case, result):
+    # Reference: the same chain on the whole gears (fixture ``result``, meshes built from the
+    # same rotated sectors). The flank loads are the same on every tooth, so the one-pitch
+    # models with rotational periodicity must give every figure the report takes from the FE
+    # (temperatures, deformation, stress, heat input, backlash change, coupled stiffness) to
+    # round-off; 1e-6 relative is issue 10's bound.
+    from planetherm.validation.compare import sector_rows
+
+    sectors = build_meshes(case.gearset, 3.0, sector=True)
+    res = thermal_chain(case, case.operating_point, sectors, ChainSettings(size_factor=3.0))
+    rows = sector_rows(res, result)
+    assert len(rows) > 20
+    worst = max(rows, key=lambda r: r[3])
+    assert worst[3] <= 1e-6, worst
+    assert res["iterations"] == result["iterations"]
