@@ -1,7 +1,7 @@
 """Linear solvers for the assembled FE systems: direct, PARDISO or AMG-preconditioned CG.
 
-``solver="auto"`` uses a sparse direct factorisation (SuperLU, minimum-degree
-ordering of A^T + A) up to :data:`DIRECT_MAX_DOFS` unknowns.  Above it, it
+``solver="auto"`` uses a sparse direct factorisation (SuperLU, COLAMD column
+ordering) up to :data:`DIRECT_MAX_DOFS` unknowns.  Above it, it
 uses the multithreaded sparse Cholesky of Intel MKL PARDISO (``"pardiso"``,
 through the optional package ``pypardiso``; parallel nested-dissection
 ordering, two-level parallel factorisation) when that package is importable,
@@ -329,7 +329,10 @@ def solve_linear(A, b, fixed_dofs=None, fixed_values=None, solver: str = "auto",
         return np.zeros(n), SolverReport(method, n, 0, 0.0, time.perf_counter() - t0)
     iterations = None
     if method == "direct":
-        lu = spla.splu(Am.tocsc(), permc_spec="MMD_AT_PLUS_A")
+        # COLAMD column ordering: SuperLU's minimum degree on A^T + A took 149 s to factor the
+        # ring's 8.3e4-dof elasticity matrix against 0.74 s with COLAMD (1.4x the fill; 2 cores,
+        # scipy 1.x SuperLU); on the 6e3-dof sector matrices 1.0-1.3 s against 0.07 s
+        lu = spla.splu(Am.tocsc(), permc_spec="COLAMD")
         x = lu.solve(rhs)
         tol = 1e-9 if check_tol is None else check_tol
     if method == "pardiso":
