@@ -22,28 +22,12 @@ import argparse
 import time
 import warnings
 
-import numpy as np
-
-
-def figures(res, t_oil):
-    out = {}
-    for g in ("sun", "planet", "ring"):
-        wall = "outer" if g == "ring" else "bore"
-        for w in ("pitch", "max", "flank_mean", wall):
-            out[f"dT_{g}_{w}"] = res[f"T_{g}_{w}"] - t_oil
-        out[f"ur_{g}_tip"] = res[f"fe_ur_{g}_tip"]
-    for m in ("sp", "pr"):
-        for k in ("dj", "delta_t"):
-            a = np.asarray(res[f"{k}_{m}"])
-            out[f"max|{k}_{m}|"] = float(a[np.argmax(np.abs(a))])
-        out[f"kc_{m}"] = res[f"kc_{m}"]
-    return out
-
 
 def main(argv=None):
     import planetherm
     from planetherm.case import OperatingPoint
     from planetherm.validation.gci import grid_convergence
+    from planetherm.validation.meshstudy import report_figures as figures
     from planetherm.validation.meshstudy import representative_size_m
     from planetherm.validation.thermal_chain import ChainSettings, thermal_chain
     from planetherm.validation.thermal_sweep import build_meshes
@@ -77,7 +61,7 @@ def main(argv=None):
     for name in ops:
         keys = list(vals[name][0])
         print(f"\nGCI of the finest of three meshes (%), {name}; columns = finest size factor")
-        print(f"{'figure':<22}" + "".join(f"{factors[i + 2]:>9.3f}" for i in range(len(factors) - 2)))
+        print(f"{'figure':<26}" + "".join(f"{factors[i + 2]:>9.3f}" for i in range(len(factors) - 2)))
         worst = [0.0] * (len(factors) - 2)
         for k in keys:
             row = []
@@ -90,8 +74,8 @@ def main(argv=None):
                     g, mark = 3.0 * abs(p1 - p2) / abs(p1) / (r21 - 1.0), "*"
                 row.append(f"{100 * g:>8.3f}{mark}")
                 worst[i] = max(worst[i], g)
-            print(f"{k:<22}" + "".join(row))
-        print(f"{'worst':<22}" + "".join(f"{100 * w:>9.3f}" for w in worst))
+            print(f"{k:<26}" + "".join(row))
+        print(f"{'worst':<26}" + "".join(f"{100 * w:>9.3f}" for w in worst))
 
 
 if __name__ == "__main__":

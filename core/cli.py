@@ -122,7 +122,12 @@ def cmd_compare(args) -> int:
     from planetherm.validation.compare import run_compare
 
     case = _case(args)
-    print(f"report: {run_compare(case, Path(args.output), size_factor=args.size_factor, full=args.full)}")
+    sf = args.size_factor
+    if sf is None:
+        from planetherm.validation.pipeline import PROFILES
+
+        sf = PROFILES["default"].size_factor
+    print(f"report: {run_compare(case, Path(args.output), size_factor=sf, full=args.full)}")
     return 0
 
 
@@ -175,12 +180,15 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--inputs", default=None, help="comma-separated input names (default: all)")
     sp.add_argument("--workers", type=int, default=None, help="local worker processes (default: CPU count)")
     sp = add("compare", cmd_compare, "FE against analytic thermal deformation along the meshing line")
-    sp.add_argument("--size-factor", type=float, default=1.0)
+    sp.add_argument("--size-factor", type=float, default=None,
+                    help="element-size scale (default: the run's, 0.177; sector models)")
     sp.add_argument("--full", action="store_true",
-                    help="also solve the whole gears and show that they agree with the sector models")
+                    help="also solve the whole gears and show that they agree with the sector models "
+                         "(at the default size factor the whole ring has 1.2e6 nodes: minutes)")
     sp.add_argument("-o", "--output", default="planetherm-compare")
     sp = add("meshstudy", cmd_meshstudy, "mesh-convergence study: observed order, Richardson, GCI")
-    sp.add_argument("--size-factors", default="2.0,1.41,1.0", help="comma-separated, coarse to fine")
+    sp.add_argument("--size-factors", default="0.354,0.25,0.177",
+                    help="comma-separated, coarse to fine (default: ending at the run's mesh)")
     sp.add_argument("-o", "--output", default="planetherm-meshstudy")
     return p
 

@@ -11,6 +11,8 @@ the sun–planet backlash change at the end of contact E (the sun's tip).
 """
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -25,7 +27,8 @@ from planetherm.validation.report_html import Report, docstring_paragraphs
 from planetherm.validation.thermal_chain import ChainSettings
 from planetherm.validation.thermal_sweep import build_meshes, thermal_point
 
-__all__ = ["KEY_OUTPUTS", "key_outputs", "representative_size_m", "run_meshstudy"]
+__all__ = ["KEY_OUTPUTS", "key_outputs", "representative_size_m", "run_meshstudy", "report_figures",
+           "MeshResolution", "mesh_resolution"]
 
 KEY_OUTPUTS = ("max flank temperature (K)", "sun bore temperature (K)", "ring tip deformation (µm)",
                "SP backlash change at the tip (µm)")
@@ -39,6 +42,77 @@ def key_outputs(res: dict) -> dict:
             KEY_OUTPUTS[1]: float(res["T_sun_bore"]),
             KEY_OUTPUTS[2]: float(res["fe_dn_ring_drive_flank"][tip]) * 1e6,
             KEY_OUTPUTS[3]: float(res["dj_sp"][-1]) * 1e6}
+
+
+def report_figures(res: dict, t_oil_k: float) -> dict:
+    """The FE-derived figures the run's report quotes, from one thermal-chain result (SI).
+
+    Temperatures enter as rises over the oil inlet ``t_oil_k`` (a GCI relative to kelvin would be
+    ~5x smaller for nothing); per-position arrays by their largest magnitude.
+    """
+    out = {}
+    for g in ("sun", "planet", "ring"):
+        wall = "outer" if g == "ring" else "bore"
+        for w in ("pitch", "max", "flank_mean", wall):
+            out[f"ΔT {g} {w} (K)"] = float(res[f"T_{g}_{w}"]) - t_oil_k
+        out[f"u_r {g} tip (m)"] = float(res[f"fe_ur_{g}_tip"])
+    for m in ("sp", "pr"):
+        for k in ("dj", "delta_t"):
+            a = np.asarray(res[f"{k}_{m}"])
+            out[f"max |{k}_{m}| (m)"] = float(a[np.argmax(np.abs(a))])
+        out[f"kc_{m} (N/m)"] = float(res[f"kc_{m}"])
+    return out
+
+
+@dataclass(frozen=True)
+class MeshResolution:
+    """GCI of the report's FE figures on the run's mesh (the finest of three).
+
+    ``size_factors`` coarse to fine (the last is the run's), ``gci`` figure -> GCI on the run's
+    mesh (fraction) and ``how`` figure -> "Celik" (observed order, Celik et al. 2008 eq. 7) or
+    "two-grid" (no observed order because the changes are at round-off level and not monotonic:
+    Roache's 1998 conservative form 3 |φ1 − φ2| / |φ1| / (r21 − 1), order 1); ``nodes`` the
+    whole-gear-equivalent node counts of the run's meshes.
+    """
+
+    size_factors: tuple
+    gci: dict
+    how: dict
+    nodes: dict
+
+    @property
+    def worst(self) -> tuple:
+        """(figure, GCI) with the largest GCI."""
+        k = max(self.gci, key=self.gci.get)
+        return k, self.gci[k]
+
+
+def mesh_resolution(case, settings: ChainSettings, cache: Cache, op=None) -> MeshResolution:
+    """GCI of :func:`report_figures` at ``op`` (default the case's point) on the meshes of
+    ``settings`` and two coarser ones (size factors ×2 and ×√2, refinement ratios ≈ 1.41)."""
+    from dataclasses import replace
+
+    op = case.operating_point if op is None else op
+    sf = settings.size_factor
+    factors = (2.0 * sf, math.sqrt(2.0) * sf, sf)
+    copies = {g: case.gearset.teeth(g) for g in ("sun", "planet", "ring")} if settings.sector else {}
+    h, vals, nodes = [], [], {}
+    for f in factors:
+        meshes = build_meshes(case.gearset, f, sector=settings.sector)
+        h.append(representative_size_m(meshes, copies))
+        res = thermal_point(case, op, replace(settings, size_factor=f), cache, lambda m=meshes: m)
+        vals.append(report_figures(res, case.lubricant.inlet_temperature_k))
+        nodes = {g: int(m.nvertices) * copies.get(g, 1) for g, m in meshes.items()}
+    gci, how = {}, {}
+    for k in vals[0]:
+        gc = grid_convergence(h, [v[k] for v in vals])
+        if gc.gci_fine is not None:
+            gci[k], how[k] = float(gc.gci_fine), "Celik"
+        else:
+            phi1, phi2 = vals[2][k], vals[1][k]
+            gci[k] = 3.0 * abs(phi1 - phi2) / max(abs(phi1), 1e-300) / (h[1] / h[2] - 1.0)
+            how[k] = "two-grid"
+    return MeshResolution(factors, gci, how, nodes)
 
 
 def representative_size_m(meshes: dict, copies: dict | None = None) -> float:

@@ -51,7 +51,10 @@ class RunProfile:
 
 
 PROFILES = {
-    "default": RunProfile("default", size_factor=1.0),
+    # sector models: the study's mesh resolution (whole-gear-equivalent 0.26 / 0.43 / 1.16 M nodes)
+    # at ~4 s per thermal point; every FE figure of the report has GCI < 0.5 % there
+    # (benchmarks/mesh_resolution.py: largest 0.02 %; the report recomputes it each run)
+    "default": RunProfile("default", size_factor=0.177),
     "quick": RunProfile("quick", size_factor=3.0, speeds_rpm=(1000.0, 5000.0, 20000.0),
                         torques_n_m=(100.0, 230.0, 360.0), omega_points=10, torque_points=6,
                         n_transient=40, n_record=24),

@@ -310,6 +310,25 @@ def _regime_rows(res, unit_scale=1.0):
     return rows
 
 
+def _mesh_rows(case, prof, outdir):
+    """Run-summary rows on the FE models and their mesh resolution (GCI at the case's point)."""
+    from planetherm.validation.cache import Cache
+    from planetherm.validation.meshstudy import mesh_resolution
+
+    settings = prof.chain_settings()
+    mr = mesh_resolution(case, settings, Cache(Path(outdir) / "cache"))
+    worst, g = mr.worst
+    model = ("one tooth pitch per gear with rotational periodicity (equal to the whole gear to round-off)"
+             if settings.sector else "whole gears")
+    nodes = " / ".join(f"{mr.nodes[k] / 1e6:.3f}" for k in ("sun", "planet", "ring"))
+    return [["FE models, size factor", f"{model}; {settings.size_factor:g}"],
+            ["FE nodes sun / planet / ring (whole-gear equivalent, millions)", nodes],
+            ["mesh resolution: largest GCI of the FE figures quoted here (case point)",
+             f"{100 * g:.3f} % ({worst}; {mr.how[worst]}), size factors "
+             + ", ".join(f"{f:.3g}" for f in mr.size_factors) + "; every figure below 0.5 %: "
+             + ("yes" if max(mr.gci.values()) < 0.005 else "NO")]]
+
+
 def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elapsed_s: float,
                  sensitivity=None) -> Path:
     """Figures, claims, data summary and ``report.html`` in ``outdir``; ``sensitivity`` a
@@ -361,6 +380,7 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
                                "(largest LLE of the original diagram inside the thermal data)"],
         ["carrier / housing temperature (°C)", f"{ref['T_carrier_k'] - ZERO_C:.1f} / {ref['T_housing_k'] - ZERO_C:.1f}"
                                                " at the reference point"],
+        *_mesh_rows(case, prof, outdir),
     ], caption="Run summary")
 
     rep.section("Thermal model")
