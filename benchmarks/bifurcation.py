@@ -1,6 +1,15 @@
-"""Benchmark: 1000-point bifurcation diagram with LLE of the reference planetary set (N = 3).
+"""Benchmark: 1000-point bifurcation diagram with LLE of the planetary set (N = 3).
 
-500 transient + 200 recorded mesh periods per Ω value, variational LLE, impact states; then the
+``--config run`` (the default) times the system ``planetherm run`` draws: the original system of
+the pipeline's dynamics stage (validation.dynamics_stage.original_parameters: the case's
+[dynamics] section — damping, static transmission error, friction — with the cold mesh stiffness
+and backlash of the thermal chain at the study's reference point) over the case's Ω range, with the
+run's integrator settings (SweepSettings defaults: LLE "auto"). ``--config reference`` is the
+former benchmark: dynamics.reference_parameters over Ω 0.5–2 (period-1 everywhere), variational
+LLE. For a spread of Ω values it then prints the integrator's accepted steps per mesh period and
+the fraction of rejected steps (over the transient + recorded periods, no LLE).
+
+500 transient + 200 recorded mesh periods per Ω value, LLE, impact states; then the
 speed-up per trajectory (700 mesh periods, no LLE) of the compiled integrator over scipy's
 solve_ivp (RK45, same tolerances, same exact stops: solve_ivp restarted on every smooth piece) on
 a subset of the same points, measured in this run, against two baselines:
@@ -13,7 +22,8 @@ a subset of the same points, measured in this run, against two baselines:
 Wall and CPU (process) time are both printed: on a shared machine the wall time includes time
 the workers spent descheduled.
 
-    python benchmarks/bifurcation.py [--points 1000] [--workers 2] [--subset 4] [--numpy-subset 2]
+    python benchmarks/bifurcation.py [--config run|reference] [--points 1000] [--workers 2]
+        [--subset 4] [--numpy-subset 2] [--stats-points 25]
 """
 import argparse
 import os
@@ -101,12 +111,64 @@ def numpy_rhs_factory(params):
     return f
 
 
+def run_parameters():
+    """The original system of ``planetherm run``'s dynamics stage for the built-in case (cold
+    stiffness and backlash from the thermal chain at the study's reference point; the chain runs
+    on coarse sector meshes: these inputs are analytic)."""
+    import warnings
+
+    import planetherm
+    from planetherm.case import OperatingPoint
+    from planetherm.validation.dynamics_stage import original_parameters
+    from planetherm.validation.thermal_chain import ChainSettings, thermal_chain
+    from planetherm.validation.thermal_sweep import build_meshes
+
+    case = planetherm.load_case()
+    sw = case.sweeps
+    op = OperatingPoint(sw.torque_speed_rad_per_s, sw.speed_torque_n_m)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        point = thermal_chain(case, op, build_meshes(case.gearset, 3.0, sector=True),
+                              ChainSettings(size_factor=3.0))
+    d = case.dynamics
+    return (original_parameters(case, point, sw.speed_torque_n_m),
+            f"planetherm run's original system (TE {d.transmission_error_m * 1e6:g} µm, ζ {d.damping_ratio:g}, "
+            f"μ {d.friction_coefficient:g})")
+
+
+def step_statistics(params, values, a, res):
+    """Accepted steps per mesh period and rejected-step fraction of plain trajectories."""
+    from planetherm.dynamics import integrate, planetary_system, with_parameter
+
+    idx = np.linspace(0, len(values) - 1, min(a.stats_points, len(values))).round().astype(int)
+    per_period, rejected, motions = [], [], []
+    for i in idx:
+        system = planetary_system(with_parameter(params, "omega", float(values[i])))
+        T = system.period
+        n = a.transient + a.record
+        sol = integrate(system.rhs, system.y0, (0.0, n * T), system.p, rtol=a.rtol, atol=a.atol,
+                        switch_period=T, switch_phases=system.switch_phases)
+        per_period.append(sol.naccepted / n)
+        rejected.append(sol.nrejected / max(sol.naccepted + sol.nrejected, 1))
+        motions.append(res.motion[i])
+    per_period, rejected = np.array(per_period), np.array(rejected)
+    print(f"integrator on {len(idx)} Ω values ({', '.join(sorted(set(map(str, motions))))}): accepted steps "
+          f"per mesh period median {np.median(per_period):.1f} (min {per_period.min():.1f}, max "
+          f"{per_period.max():.1f}); rejected steps {100 * np.mean(rejected):.1f} % of all steps "
+          f"(max {100 * rejected.max():.1f} %)")
+    return per_period, rejected
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--config", choices=("run", "reference"), default="run")
+    ap.add_argument("--stats-points", type=int, default=25,
+                    help="Ω values for the steps-per-period and rejected-step statistics")
     ap.add_argument("--points", type=int, default=1000)
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 2)
-    ap.add_argument("--from", dest="start", type=float, default=0.5)
-    ap.add_argument("--to", dest="stop", type=float, default=2.0)
+    ap.add_argument("--from", dest="start", type=float, default=None,
+                    help="Ω range (default: the case's for run, 0.5 for reference)")
+    ap.add_argument("--to", dest="stop", type=float, default=None)
     ap.add_argument("--transient", type=int, default=500)
     ap.add_argument("--record", type=int, default=200)
     ap.add_argument("--subset", type=int, default=4, help="points timed against solve_ivp")
@@ -123,17 +185,29 @@ def main(argv=None):
     from planetherm.dynamics import (bifurcation, integrate, planetary_system,
                                      reference_parameters, with_parameter)
     t_import = time.perf_counter() - t_import
-    params = reference_parameters()
+    if a.config == "run":
+        params, label = run_parameters()
+        import planetherm
+
+        dyn = planetherm.load_case().dynamics
+        a.start = dyn.omega_min if a.start is None else a.start
+        a.stop = dyn.omega_max if a.stop is None else a.stop
+        lle = "auto"
+    else:
+        params, label = reference_parameters(), "reference_parameters()"
+        a.start = 0.5 if a.start is None else a.start
+        a.stop = 2.0 if a.stop is None else a.stop
+        lle = "variational"
     values = np.linspace(a.start, a.stop, a.points)
-    print(f"reference set N={params.n_planets}: omega_n = {params.natural_frequency_rad_per_s:.1f}"
+    print(f"{label} N={params.n_planets}: omega_n = {params.natural_frequency_rad_per_s:.1f}"
           f" rad/s, Ω ∈ [{a.start}, {a.stop}] ({a.points} points), {a.transient}+{a.record} "
-          f"mesh periods, rtol={a.rtol}, atol={a.atol}, workers={a.workers}")
+          f"mesh periods, rtol={a.rtol}, atol={a.atol}, LLE {lle}, workers={a.workers}")
     print(f"import (numba cache load): {t_import:.2f} s")
 
     t0 = time.perf_counter()
     res = bifurcation(params, values, parameter="omega", executor="process", workers=a.workers,
                       n_transient=a.transient, n_record=a.record, n_dense=16,
-                      lyapunov="variational", rtol=a.rtol, atol=a.atol)
+                      lyapunov=lle, rtol=a.rtol, atol=a.atol)
     wall = time.perf_counter() - t0
     load = os.getloadavg()[0]
     kinds = {}
@@ -144,6 +218,8 @@ def main(argv=None):
           f"motions: {kinds}; "
           f"LLE/period range [{np.nanmin(res.lle_per_period):.3f}, "
           f"{np.nanmax(res.lle_per_period):.3f}]")
+
+    step_statistics(params, values, a, res)
 
     # speed-up per trajectory (plain, 700 periods) over solve_ivp on a subset of the same points
     from planetherm.dynamics import planetary_rhs
