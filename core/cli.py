@@ -59,7 +59,7 @@ def cmd_mesh(args) -> int:
     from planetherm.geometry.mesh_io import write_mesh
 
     case = _case(args)
-    mesh = gear_mesh(case.gearset, args.gear, size_factor=args.size_factor)
+    mesh = gear_mesh(case.gearset, args.gear, size_factor=args.size_factor, sector=args.sector)
     write_mesh(mesh, args.output)
     q = mesh_quality(mesh)
     print(f"{args.gear}: {q} -> {args.output}")
@@ -159,6 +159,8 @@ def build_parser() -> argparse.ArgumentParser:
     sp = add("mesh", cmd_mesh, "mesh one gear with gmsh and write .msh (4.1) or .vtu")
     sp.add_argument("--gear", choices=("sun", "planet", "ring"), required=True)
     sp.add_argument("--size-factor", type=float, default=1.0, help="scales every element size")
+    sp.add_argument("--sector", action="store_true",
+                    help="one tooth pitch with the periodic cuts cut_start / cut_end")
     sp.add_argument("-o", "--output", required=True, help="FILE.msh or FILE.vtu")
     sp = add("plot-set", cmd_plot_set, "draw the meshed set in mesh position to a PNG")
     sp.add_argument("--size-factor", type=float, default=2.0)

@@ -1,6 +1,7 @@
 """Gear geometry: the gear set, involute maths, planetary layout, checks (and gmsh meshes).
 
-Pure numpy except :mod:`planetherm.geometry.mesh`, the only module that imports gmsh.
+Pure numpy except :mod:`planetherm.geometry.mesh` and :mod:`planetherm.geometry.mesh_sector`, the
+only modules that import gmsh.
 """
 from .gearset import GEARS, GearSet
 from .involute import (MESHES, GearRadii, MeshGeometry, base_tooth_thickness, gear_radii, inv,

@@ -1,4 +1,8 @@
-"""2D finite-element meshes of sun, planet and ring with named boundaries (the only gmsh user).
+"""2D finite-element meshes of sun, planet and ring with named boundaries (gmsh).
+
+By default a whole gear is its one-pitch sector (:mod:`.mesh_sector`, gmsh with periodic cuts)
+rotated z times and merged (:mod:`.mesh_merge`); ``from_sector=False`` meshes the whole outline
+with gmsh instead, as described below (same element sizes, not the same nodes).
 
 Each gear is meshed in its own frame (see :mod:`planetherm.geometry.profile`): the cutter-generated
 tooth outline, plus the bore (sun, planet) or the outer rim (ring). Every outline piece becomes one
