@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
+from scipy.spatial import cKDTree
 
 from planetherm.errors import InputError
 
@@ -85,8 +86,6 @@ def _rotation(angle):
 
 def vertex_pairs(mesh, periodicity: Periodicity):
     """Mesh vertices (image, source) of the two cuts, image = source rotated by the angle."""
-    from scipy.spatial import cKDTree
-
     per = periodicity
     src = np.unique(mesh.facets[:, boundary_facets(mesh, per.source)])
     img = np.unique(mesh.facets[:, boundary_facets(mesh, per.image)])
@@ -139,8 +138,6 @@ class PeriodicConstraint:
             if s_k.size != i_k.size:
                 raise ValueError(f"periodicity: {per.source!r} has {s_k.size} dofs of component "
                                  f"{k}, {per.image!r} has {i_k.size}; the cuts must match")
-            from scipy.spatial import cKDTree
-
             rot = Q @ (x[:, s_k] - c) + c
             d, j = cKDTree(x[:, i_k].T).query(rot.T)
             if d.max() > 1e-9 * scale or np.unique(j).size != j.size:
@@ -164,8 +161,6 @@ class PeriodicConstraint:
         else:
             (ix, sx), (iy, sy) = pairs
             # pair the y dofs with the x dofs of the same node (same location)
-            from scipy.spatial import cKDTree
-
             jy = cKDTree(x[:, sy].T).query(x[:, sx].T)[1]
             sy = sy[jy]
             jiy = cKDTree(x[:, iy].T).query(x[:, ix].T)[1]

@@ -107,3 +107,27 @@ def test_periodicity_input_is_checked():
     wrong = Periodicity(2 * math.pi / 12, "cut_start", "cut_end")   # not the sector's angle
     with pytest.raises(ValueError, match="rotated"):
         fem.solve_heat(sector, 46.0, [fem.Convection("tip", 100.0, 300.0)], periodicity=wrong)
+
+
+def test_fixed_temperature_on_a_wall_that_meets_the_cuts():
+    # The bore touches both cuts, so one of its dofs is an eliminated image dof: the sector's wall
+    # heat (reactions of the reduced system) must be 1/z of the whole gear's, T the same.
+    sector, full = _pair("sun", 1)
+    per = Periodicity(2 * math.pi / 24, "cut_start", "cut_end")
+    bcs = [fem.HeatFlux("drive_flank", 3e5), fem.Convection("tip", 400.0, 343.15),
+           fem.FixedTemperature("bore", 330.0)]
+    hs = fem.solve_heat(sector, 46.0, bcs, periodicity=per, solver="direct")
+    hf = fem.solve_heat(full, 46.0, bcs, solver="direct")
+    assert hs.balance.relative_imbalance <= 1e-9
+    assert 24 * hs.balance.fixed_temperature_out["bore"] == pytest.approx(
+        hf.balance.fixed_temperature_out["bore"], rel=1e-9)
+    assert np.abs(hs.temperature(full.p) - hf.nodal_temperature).max() <= REL * 100.0
+
+
+def test_inconsistent_values_on_the_image_cut_are_refused():
+    # u prescribed on the image cut must be the rotation of u on the source cut
+    sector = gear_mesh(GS, "ring", 3.0, sector=True)
+    per = Periodicity(2 * math.pi / 96, "cut_start", "cut_end")
+    wrong = fem.FixedDisplacement("outer", ux=1e-6, uy=0.0)   # a translation is not cyclic
+    with pytest.raises(ValueError, match="do not follow"):
+        fem.solve_thermoelastic(sector, 300.0, STEEL, fixed=(wrong,), periodicity=per)
