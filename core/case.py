@@ -2,20 +2,16 @@
 
 A case file is TOML in engineering units (mm, deg, rpm, N·m, °C, cSt, GPa, µm); every key may
 also be given in SI under the dataclass field name (``module_m = 0.002``). :func:`load_case`
-converts at this edge; nothing below this module sees anything but SI (kelvin for temperatures).
+(:mod:`planetherm.case_file`, the table of keys and units) converts at this edge; nothing below
+this module sees anything but SI (kelvin for temperatures). Every dataclass checks all its
+fields and reports every problem at once (plausibility bounds, not just physical ones).
 """
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field, fields
 import math
-from pathlib import Path
 
-try:  # Python ≥ 3.11
-    import tomllib
-except ModuleNotFoundError:  # pragma: no cover
-    import tomli as tomllib
-
-from planetherm.errors import InputError, check_range, suggest
+from planetherm.errors import InputError, Problems, suggest
 from planetherm.geometry.gearset import GearSet
 
 __all__ = ["Material", "Lubricant", "OperatingPoint", "Sweeps", "DynamicsSettings", "ThermalState",
@@ -55,15 +51,19 @@ class Material:
 
     def __post_init__(self):
         f = "material."
-        check_range(f + "youngs_modulus_pa", self.youngs_modulus_pa, lo=1e6, hi=2e12)
-        check_range(f + "poisson_ratio", self.poisson_ratio, lo=0.0, hi=0.5, hi_open=True)
-        check_range(f + "thermal_expansion_per_k", self.thermal_expansion_per_k, lo=0.0, hi=1e-3)
-        check_range(f + "conductivity_w_per_m_k", self.conductivity_w_per_m_k, lo=0, hi=1e4, lo_open=True)
-        check_range(f + "density_kg_per_m3", self.density_kg_per_m3, lo=0, hi=3e4, lo_open=True)
-        check_range(f + "specific_heat_j_per_kg_k", self.specific_heat_j_per_kg_k, lo=0, hi=1e5, lo_open=True)
-        check_range(f + "youngs_modulus_temp_coef_per_k", self.youngs_modulus_temp_coef_per_k, lo=0, hi=2e-3)
-        check_range(f + "reference_temperature_k", self.reference_temperature_k, lo=0, hi=2000, lo_open=True)
-        check_range(f + "surface_roughness_ra_m", self.surface_roughness_ra_m, lo=0, hi=1e-4)
+        p = Problems()
+        _check_name(p, f + "name", self.name)
+        # plausible gear materials: polymers (E ~ 1 GPa, λ ~ 0.2) to cemented carbide
+        p.range(f + "youngs_modulus_pa", self.youngs_modulus_pa, lo=1e8, hi=1.2e12)
+        p.range(f + "poisson_ratio", self.poisson_ratio, lo=0.0, hi=0.5, hi_open=True)
+        p.range(f + "thermal_expansion_per_k", self.thermal_expansion_per_k, lo=0.0, hi=1e-3)
+        p.range(f + "conductivity_w_per_m_k", self.conductivity_w_per_m_k, lo=0.01, hi=1e3)
+        p.range(f + "density_kg_per_m3", self.density_kg_per_m3, lo=100, hi=3e4)
+        p.range(f + "specific_heat_j_per_kg_k", self.specific_heat_j_per_kg_k, lo=50, hi=1e4)
+        p.range(f + "youngs_modulus_temp_coef_per_k", self.youngs_modulus_temp_coef_per_k, lo=0, hi=2e-3)
+        p.range(f + "reference_temperature_k", self.reference_temperature_k, lo=173.15, hi=773.15)
+        p.range(f + "surface_roughness_ra_m", self.surface_roughness_ra_m, lo=0, hi=1e-4)
+        p.raise_if_any()
 
     def youngs_modulus_at(self, temperature_k):
         """Young's modulus (Pa) at ``temperature_k`` (K), model.md §3 linear law."""
@@ -82,6 +82,17 @@ class Material:
 
 
 MEDIA = ("oil", "air", "mist")
+MAX_NAME_CHARS = 500
+# plausibility bounds shared by the operating point and the sweeps: 1 to 100 000 rpm, 0.01 N·m to 1 MN·m
+SPEED_RANGE = dict(lo=rpm_to_rad_per_s(1.0), hi=rpm_to_rad_per_s(1e5))
+TORQUE_RANGE = dict(lo=0.01, hi=1e6)
+MAX_SWEEP_POINTS = 200  # per operating condition; every point is a full FE chain
+OMEGA_MAX = 20.0
+
+
+def _check_name(p: Problems, field: str, value) -> None:
+    if not isinstance(value, str) or len(value) > MAX_NAME_CHARS:
+        p.add(field, value, f"a string of at most {MAX_NAME_CHARS} characters")
 
 
 @dataclass(frozen=True)
@@ -106,18 +117,22 @@ class Lubricant:
 
     def __post_init__(self):
         f = "lubricant."
-        check_range(f + "kinematic_viscosity_40_m2_per_s", self.kinematic_viscosity_40_m2_per_s,
-                    lo=0, hi=1e-2, lo_open=True)
-        check_range(f + "kinematic_viscosity_100_m2_per_s", self.kinematic_viscosity_100_m2_per_s,
-                    lo=0, hi=self.kinematic_viscosity_40_m2_per_s, lo_open=True, hi_open=True)
-        check_range(f + "density_15_kg_per_m3", self.density_15_kg_per_m3, lo=500, hi=2000)
-        check_range(f + "specific_heat_j_per_kg_k", self.specific_heat_j_per_kg_k, lo=0, hi=1e4, lo_open=True)
-        check_range(f + "conductivity_w_per_m_k", self.conductivity_w_per_m_k, lo=0, hi=10, lo_open=True)
-        check_range(f + "inlet_temperature_k", self.inlet_temperature_k, lo=230, hi=450)
-        if self.medium not in MEDIA:
-            raise InputError(f + "medium", self.medium, "one of " + ", ".join(map(repr, MEDIA)),
-                             suggest(str(self.medium), MEDIA))
-        check_range(f + "oil_volume_fraction", self.oil_volume_fraction, lo=0, hi=1)
+        p = Problems()
+        _check_name(p, f + "name", self.name)
+        # ISO VG 2 (2 mm²/s at 40 °C) to VG 10000
+        ok40 = p.range(f + "kinematic_viscosity_40_m2_per_s", self.kinematic_viscosity_40_m2_per_s,
+                       lo=1e-6, hi=1e-2)
+        p.range(f + "kinematic_viscosity_100_m2_per_s", self.kinematic_viscosity_100_m2_per_s,
+                lo=1e-7, hi=self.kinematic_viscosity_40_m2_per_s if ok40 else 1e-2, hi_open=ok40)
+        p.range(f + "density_15_kg_per_m3", self.density_15_kg_per_m3, lo=500, hi=2000)
+        p.range(f + "specific_heat_j_per_kg_k", self.specific_heat_j_per_kg_k, lo=500, hi=1e4)
+        p.range(f + "conductivity_w_per_m_k", self.conductivity_w_per_m_k, lo=0.01, hi=10)
+        p.range(f + "inlet_temperature_k", self.inlet_temperature_k, lo=230, hi=450)
+        if not isinstance(self.medium, str) or self.medium not in MEDIA:
+            p.add(f + "medium", self.medium, "one of " + ", ".join(map(repr, MEDIA)),
+                  suggest(str(self.medium), MEDIA))
+        p.range(f + "oil_volume_fraction", self.oil_volume_fraction, lo=0, hi=1)
+        p.raise_if_any()
 
 
 @dataclass(frozen=True)
@@ -128,8 +143,10 @@ class OperatingPoint:
     sun_torque_n_m: float = 100.0
 
     def __post_init__(self):
-        check_range("operating_point.sun_speed_rad_per_s", self.sun_speed_rad_per_s, lo=0, hi=1e5, lo_open=True)
-        check_range("operating_point.sun_torque_n_m", self.sun_torque_n_m, lo=0, hi=1e6, lo_open=True)
+        p = Problems()
+        p.range("operating_point.sun_speed_rad_per_s", self.sun_speed_rad_per_s, **SPEED_RANGE)
+        p.range("operating_point.sun_torque_n_m", self.sun_torque_n_m, **TORQUE_RANGE)
+        p.raise_if_any()
 
     @property
     def speed_rpm(self) -> float:
@@ -147,17 +164,25 @@ class Sweeps:
     torque_n_m: tuple = (100., 140., 180., 220., 260., 300., 360.)
 
     def __post_init__(self):
-        for name in ("speed_rad_per_s", "torque_n_m"):
-            vals = tuple(float(v) for v in getattr(self, name))
+        p = Problems()
+        for name, bounds in (("speed_rad_per_s", SPEED_RANGE), ("torque_n_m", TORQUE_RANGE)):
+            raw = getattr(self, name)
+            if isinstance(raw, (str, bytes)) or not hasattr(raw, "__len__"):
+                p.add(f"sweeps.{name}", raw, "a list of numbers")
+                continue
+            if not 2 <= len(raw) <= MAX_SWEEP_POINTS:
+                p.add(f"sweeps.{name}", raw, f"from 2 to {MAX_SWEEP_POINTS} values")
+                continue
+            good = [p.range(f"sweeps.{name}[{i}]", v, **bounds) for i, v in enumerate(raw)]
+            if not all(good):
+                continue
+            vals = tuple(float(v) for v in raw)
             object.__setattr__(self, name, vals)
-            if len(vals) < 2:
-                raise InputError(f"sweeps.{name}", vals, "at least two values")
-            for i, v in enumerate(vals):
-                check_range(f"sweeps.{name}[{i}]", v, lo=0, lo_open=True)
             if any(b <= a for a, b in zip(vals, vals[1:])):
-                raise InputError(f"sweeps.{name}", vals, "strictly increasing values")
-        check_range("sweeps.speed_torque_n_m", self.speed_torque_n_m, lo=0, lo_open=True)
-        check_range("sweeps.torque_speed_rad_per_s", self.torque_speed_rad_per_s, lo=0, lo_open=True)
+                p.add(f"sweeps.{name}", raw, "strictly increasing values")
+        p.range("sweeps.speed_torque_n_m", self.speed_torque_n_m, **TORQUE_RANGE)
+        p.range("sweeps.torque_speed_rad_per_s", self.torque_speed_rad_per_s, **SPEED_RANGE)
+        p.raise_if_any()
 
     def speed_points(self) -> list[OperatingPoint]:
         return [OperatingPoint(w, self.speed_torque_n_m) for w in self.speed_rad_per_s]
@@ -193,28 +218,31 @@ class DynamicsSettings:
 
     def __post_init__(self):
         f = "dynamics."
-        if self.thermal_omega not in THERMAL_OMEGA:
-            raise InputError(f + "thermal_omega", self.thermal_omega, "one of " + ", ".join(map(repr, THERMAL_OMEGA)),
-                             suggest(str(self.thermal_omega), THERMAL_OMEGA))
-        check_range(f + "damping_ratio", self.damping_ratio, lo=0, hi=1)
-        check_range(f + "transmission_error_m", self.transmission_error_m, lo=0, hi=1e-3)
-        check_range(f + "friction_coefficient", self.friction_coefficient, lo=0, hi=0.5)
-        check_range(f + "omega_min", self.omega_min, lo=0, lo_open=True)
-        check_range(f + "omega_max", self.omega_max, lo=self.omega_min, lo_open=True)
+        p = Problems()
+        if not isinstance(self.thermal_omega, str) or self.thermal_omega not in THERMAL_OMEGA:
+            p.add(f + "thermal_omega", self.thermal_omega, "one of " + ", ".join(map(repr, THERMAL_OMEGA)),
+                  suggest(str(self.thermal_omega), THERMAL_OMEGA))
+        p.range(f + "damping_ratio", self.damping_ratio, lo=0, hi=1)
+        p.range(f + "transmission_error_m", self.transmission_error_m, lo=0, hi=1e-3)
+        p.range(f + "friction_coefficient", self.friction_coefficient, lo=0, hi=0.5)
+        # Ω = ω_m/ω_n: below 1e-3 the transient alone needs > 1e3 natural periods per mesh period
+        lo_ok = p.range(f + "omega_min", self.omega_min, lo=1e-3, hi=OMEGA_MAX)
+        p.range(f + "omega_max", self.omega_max, lo=self.omega_min if lo_ok else 1e-3, hi=OMEGA_MAX,
+                lo_open=True)
+        p.raise_if_any()
 
 
 TEMPERATURE_KEYWORDS = ("assembly", "oil", "planet_mean")
 
 
-def _temperature_choice(field: str, value):
-    """A temperature (K, float) or one of :data:`TEMPERATURE_KEYWORDS`."""
+def _temperature_choice(p: Problems, field: str, value):
+    """A temperature (K, float) or one of :data:`TEMPERATURE_KEYWORDS` (problems go to ``p``)."""
     if isinstance(value, str):
         if value not in TEMPERATURE_KEYWORDS:
-            raise InputError(field, value, "a temperature or one of " + ", ".join(map(repr, TEMPERATURE_KEYWORDS)),
-                             suggest(value, TEMPERATURE_KEYWORDS))
+            p.add(field, value, "a temperature or one of " + ", ".join(map(repr, TEMPERATURE_KEYWORDS)),
+                  suggest(value, TEMPERATURE_KEYWORDS))
         return value
-    check_range(field, value, lo=150.0, hi=700.0)
-    return float(value)
+    return float(value) if p.range(field, value, lo=150.0, hi=700.0) else value
 
 
 @dataclass(frozen=True)
@@ -239,12 +267,14 @@ class ThermalState:
 
     def __post_init__(self):
         f = "thermal_state."
-        check_range(f + "assembly_temperature_k", self.assembly_temperature_k, lo=150.0, hi=700.0)
+        p = Problems()
+        p.range(f + "assembly_temperature_k", self.assembly_temperature_k, lo=150.0, hi=700.0)
         for name in ("carrier_temperature_k", "housing_temperature_k"):
-            object.__setattr__(self, name, _temperature_choice(f + name, getattr(self, name)))
+            object.__setattr__(self, name, _temperature_choice(p, f + name, getattr(self, name)))
         for name in ("carrier_expansion_per_k", "housing_expansion_per_k"):
             if getattr(self, name) is not None:
-                check_range(f + name, getattr(self, name), lo=0.0, hi=1e-4)
+                p.range(f + name, getattr(self, name), lo=0.0, hi=1e-4)
+        p.raise_if_any()
 
     def expansion_per_k(self, which: str, material_expansion_per_k: float) -> float:
         """α (1/K) of "carrier" or "housing": its own, or the gear material's when not given."""
@@ -307,12 +337,14 @@ class ModelOptions:
 
     def __post_init__(self):
         f = "model."
+        p = Problems()
         for name, allowed in (("mist_property_rule", MIST_RULES), ("flank_length_scale", FLANK_LENGTHS)):
             v = getattr(self, name)
-            if v not in allowed:
-                raise InputError(f + name, v, "one of " + ", ".join(map(repr, allowed)), suggest(str(v), allowed))
-        check_range(f + "convection_factor", self.convection_factor, lo=0.05, hi=20.0)
-        check_range(f + "friction_factor", self.friction_factor, lo=0.05, hi=5.0)
+            if not isinstance(v, str) or v not in allowed:
+                p.add(f + name, v, "one of " + ", ".join(map(repr, allowed)), suggest(str(v), allowed))
+        p.range(f + "convection_factor", self.convection_factor, lo=0.05, hi=20.0)
+        p.range(f + "friction_factor", self.friction_factor, lo=0.05, hi=5.0)
+        p.raise_if_any()
 
 
 @dataclass(frozen=True)
@@ -329,139 +361,14 @@ class Case:
     model: ModelOptions = field(default_factory=ModelOptions)
     title: str = ""
 
+    def __post_init__(self):
+        p = Problems()
+        _check_name(p, "title", self.title)
+        p.raise_if_any()
+
     def to_dict(self) -> dict:
         """Plain nested dict in SI (for hashing, JSON and reports)."""
         return asdict(self)
-
-
-# --- the TOML edge -----------------------------------------------------------------------------
-
-# edge-unit suffix -> (SI suffix, converter)
-_UNITS = {
-    "_mm": ("_m", lambda v: v * 1e-3),
-    "_um": ("_m", lambda v: v * 1e-6),
-    "_deg": ("_rad", math.radians),
-    "_gpa": ("_pa", lambda v: v * 1e9),
-    "_c": ("_k", lambda v: v + ZERO_CELSIUS_K),
-    "_cst": ("_m2_per_s", lambda v: v * 1e-6),
-}
-_SECTIONS = {"gearset": GearSet, "material": Material, "lubricant": Lubricant, "dynamics": DynamicsSettings,
-             "thermal_state": ThermalState, "model": ModelOptions}
-
-
-def _edge_keys(cls) -> dict[str, tuple[str, object]]:
-    """Map every accepted TOML key of ``cls`` to (field name, converter)."""
-    keys: dict[str, tuple[str, object]] = {}
-    for f in fields(cls):
-        keys[f.name] = (f.name, lambda v: v)
-        for edge, (si, conv) in _UNITS.items():
-            if f.name.endswith(si):
-                keys[f.name[: -len(si)] + edge] = (f.name, conv)
-    return keys
-
-
-def _shown(keys: dict) -> list[str]:
-    """The keys worth listing in an error: one per field, in the edge unit of the reference file."""
-    preferred = {}
-    for k, (name, _) in keys.items():
-        micro = name in ("surface_roughness_ra_m", "transmission_error_m")
-        rank = 2 if k == name else (3 if k.endswith("_um") and not micro else 1)
-        if name not in preferred or rank < preferred[name][0]:
-            preferred[name] = (rank, k)
-    return sorted(k for _, k in preferred.values())
-
-
-def _build(cls, section: str, table: dict):
-    if not isinstance(table, dict):
-        raise InputError(section, table, "a TOML table")
-    keys = _edge_keys(cls)
-    kwargs = {}
-    for k, v in table.items():
-        if k not in keys:
-            raise InputError(f"{section}.{k}", v, "one of the known keys: " + ", ".join(_shown(keys)),
-                             suggest(k, keys))
-        name, conv = keys[k]
-        if name in kwargs:
-            raise InputError(f"{section}.{k}", v, f"one value for {name} (given twice, in two units)")
-        try:
-            kwargs[name] = conv(v) if not isinstance(v, str) else v
-        except TypeError:
-            raise InputError(f"{section}.{k}", v, "a number") from None
-    return cls(**kwargs)
-
-
-def _operating_point(table: dict, section="operating_point") -> OperatingPoint:
-    allowed = {"speed_rpm", "torque_n_m", "sun_speed_rad_per_s", "sun_torque_n_m"}
-    for k in table:
-        if k not in allowed:
-            raise InputError(f"{section}.{k}", table[k], "one of " + ", ".join(sorted(allowed)),
-                             suggest(k, allowed))
-    kw = {}
-    if "speed_rpm" in table:
-        kw["sun_speed_rad_per_s"] = rpm_to_rad_per_s(table["speed_rpm"])
-    if "sun_speed_rad_per_s" in table:
-        kw["sun_speed_rad_per_s"] = table["sun_speed_rad_per_s"]
-    if "torque_n_m" in table:
-        kw["sun_torque_n_m"] = table["torque_n_m"]
-    if "sun_torque_n_m" in table:
-        kw["sun_torque_n_m"] = table["sun_torque_n_m"]
-    return OperatingPoint(**kw)
-
-
-def _sweeps(table: dict) -> Sweeps:
-    allowed = {"speed_torque_n_m", "speed_rpm", "torque_speed_rpm", "torque_n_m"}
-    for k in table:
-        if k not in allowed:
-            raise InputError(f"sweeps.{k}", table[k], "one of " + ", ".join(sorted(allowed)), suggest(k, allowed))
-    kw = {}
-    if "speed_rpm" in table:
-        if not isinstance(table["speed_rpm"], list):
-            raise InputError("sweeps.speed_rpm", table["speed_rpm"], "a list of speeds in rpm")
-        kw["speed_rad_per_s"] = tuple(rpm_to_rad_per_s(float(v)) for v in table["speed_rpm"])
-    if "torque_speed_rpm" in table:
-        kw["torque_speed_rad_per_s"] = rpm_to_rad_per_s(table["torque_speed_rpm"])
-    if "torque_n_m" in table:
-        if not isinstance(table["torque_n_m"], list):
-            raise InputError("sweeps.torque_n_m", table["torque_n_m"], "a list of torques in N·m")
-        kw["torque_n_m"] = tuple(table["torque_n_m"])
-    if "speed_torque_n_m" in table:
-        kw["speed_torque_n_m"] = table["speed_torque_n_m"]
-    return Sweeps(**kw)
-
-
-def reference_case_path() -> Path:
-    """Path of the shipped reference case (model.md §0)."""
-    return Path(__file__).with_name("data") / "reference.toml"
-
-
-def load_case(path=None) -> Case:
-    """Load a case file (TOML, engineering units) into a validated :class:`Case`.
-
-    ``path=None`` loads the shipped reference case. Sections: ``[gearset]``, ``[material]``,
-    ``[lubricant]``, ``[operating_point]``, ``[sweeps]``, ``[dynamics]``, ``[thermal_state]``,
-    ``[model]``; a missing section or key takes the
-    reference default.
-    """
-    p = reference_case_path() if path is None else Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError("case file", str(p), "a readable TOML file", str(exc)) from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError("case file", str(p), "valid TOML", f"Parse error: {exc}") from None
-    allowed = {"title", "gearset", "material", "lubricant", "operating_point", "sweeps", "dynamics",
-               "thermal_state", "model"}
-    for k in data:
-        if k not in allowed:
-            raise InputError(k, data[k], "a section among " + ", ".join(sorted(allowed)), suggest(k, allowed))
-    kw = {s: _build(cls, s, data[s]) for s, cls in _SECTIONS.items() if s in data}
-    if "operating_point" in data:
-        kw["operating_point"] = _operating_point(data["operating_point"])
-    if "sweeps" in data:
-        kw["sweeps"] = _sweeps(data["sweeps"])
-    return Case(title=str(data.get("title", p.stem)), **kw)
 
 
 def case_to_toml(case: Case) -> str:
@@ -486,3 +393,8 @@ def case_to_toml(case: Case) -> str:
               f"torque_speed_rpm = {fmt(rad_per_s_to_rpm(sw.torque_speed_rad_per_s))}",
               f"torque_n_m = {fmt(list(sw.torque_n_m))}"]
     return "\n".join(lines) + "\n"
+
+
+# the TOML edge (keys, units, defensive reading) lives in its own module; imported last because
+# it builds on the dataclasses above
+from planetherm.case_file import load_case, reference_case_path  # noqa: E402

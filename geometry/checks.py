@@ -45,6 +45,15 @@ def geometry_checks(gs) -> list[Check]:
                          f"= z_s + 2 z_p = {gs.z_sun + 2 * gs.z_planet} when no profile shift is given"))
         if not z_ok:
             return out
+    # an internal gear's tip circle must lie outside its base circle, or the ring has no
+    # involute to contact (small pressure angles with many ring teeth)
+    rr0 = gear_radii(gs, "ring")
+    if rr0.tip_m <= rr0.base_m:
+        out.append(Check("ring: tip circle outside the base circle", False,
+                         f"ring tip radius {rr0.tip_m * 1e3:.3f} mm <= base radius {rr0.base_m * 1e3:.3f} mm",
+                         "gearset.pressure_angle_rad", gs.pressure_angle_rad,
+                         "a larger pressure angle (or a smaller ring addendum / positive x_ring)"))
+        return out
     try:
         sp, pr = mesh_geometry(gs, "sun_planet"), mesh_geometry(gs, "planet_ring")
     except (InputError, ValueError) as exc:

@@ -4,7 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass, fields
 import math
 
-from planetherm.errors import InputError, check_range
+from planetherm.errors import InputError, Problems
 
 __all__ = ["GearSet", "GEARS"]
 
@@ -68,24 +68,25 @@ class GearSet:
 
     def __post_init__(self):
         f = "gearset."
-        check_range(f + "module_m", self.module_m, lo=1e-5, hi=0.1, lo_open=True)
-        check_range(f + "z_sun", self.z_sun, lo=6, integer=True)
-        check_range(f + "z_planet", self.z_planet, lo=6, integer=True)
-        check_range(f + "z_ring", self.z_ring, lo=20, integer=True)
-        check_range(f + "n_planets", self.n_planets, lo=1, hi=20, integer=True)
-        check_range(f + "pressure_angle_rad", self.pressure_angle_rad,
-                    lo=math.radians(10), hi=math.radians(35))
-        check_range(f + "face_width_m", self.face_width_m, lo=0, hi=2.0, lo_open=True)
+        p = Problems()  # every range problem is reported at once
+        m_ok = p.range(f + "module_m", self.module_m, lo=1e-4, hi=0.1)
+        for name, lo, hi in (("z_sun", 6, 1000), ("z_planet", 6, 1000), ("z_ring", 20, 3000), ("n_planets", 1, 20)):
+            p.range(f + name, getattr(self, name), lo=lo, hi=hi, integer=True)
+        p.range(f + "pressure_angle_rad", self.pressure_angle_rad, lo=math.radians(10), hi=math.radians(35))
+        # b from 0.5 mm (a shim) to 2 m; below, stresses and flash temperatures lose meaning
+        p.range(f + "face_width_m", self.face_width_m, lo=0.5e-3, hi=2.0)
         for g in GEARS:
-            check_range(f + f"x_{g}", getattr(self, f"x_{g}"), lo=-1.5, hi=1.5)
-            check_range(f + f"thickness_allowance_{g}_m", getattr(self, f"thickness_allowance_{g}_m"),
-                        lo=0, hi=0.25 * self.module_m)
-        check_range(f + "addendum_coef", self.addendum_coef, lo=0.5, hi=1.5)
-        check_range(f + "dedendum_coef", self.dedendum_coef, lo=self.addendum_coef, hi=2.0,
-                    lo_open=True)
-        check_range(f + "root_fillet_coef", self.root_fillet_coef, lo=0, hi=0.6, lo_open=True)
+            p.range(f + f"x_{g}", getattr(self, f"x_{g}"), lo=-1.5, hi=1.5)
+            p.range(f + f"thickness_allowance_{g}_m", getattr(self, f"thickness_allowance_{g}_m"),
+                    lo=0, hi=0.25 * self.module_m if m_ok else None)
+        a_ok = p.range(f + "addendum_coef", self.addendum_coef, lo=0.5, hi=1.5)
+        p.range(f + "dedendum_coef", self.dedendum_coef, lo=self.addendum_coef if a_ok else 0.5, hi=2.0,
+                lo_open=True)
+        p.range(f + "root_fillet_coef", self.root_fillet_coef, lo=0, hi=0.6, lo_open=True)
+        # radii from 0.1 mm to 10 m; the geometric checks below bound them by the teeth
         for name in ("bore_radius_sun_m", "bore_radius_planet_m", "ring_outer_radius_m"):
-            check_range(f + name, getattr(self, name), lo=0, lo_open=True)
+            p.range(f + name, getattr(self, name), lo=1e-4, hi=10.0)
+        p.raise_if_any()
         # integers given as floats in a TOML file are accepted and normalised
         for name in ("z_sun", "z_planet", "z_ring", "n_planets"):
             object.__setattr__(self, name, int(getattr(self, name)))

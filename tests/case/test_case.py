@@ -44,10 +44,10 @@ def test_si_and_edge_keys_agree(tmp_path):
 @pytest.mark.parametrize("text, field, hint", [
     ("[gearset]\nmodul_mm = 2\n", "gearset.modul_mm", "Did you mean 'module_mm'?"),
     ("[lubricant]\nmedium = 'mst'\n", "lubricant.medium", "Did you mean 'mist'?"),
-    ("[lubricant]\nkinematic_viscosity_40_cst = -3\n", "lubricant.kinematic_viscosity_40_m2_per_s", ""),
+    ("[lubricant]\nkinematic_viscosity_40_cst = -3\n", "lubricant.kinematic_viscosity_40_cst", ">= 1 and <= 10000 (mm²/s)"),
     ("[gearsett]\n", "gearsett", "Did you mean 'gearset'?"),
     ("[material]\npoisson_ratio = 0.7\n", "material.poisson_ratio", ""),
-    ("[operating_point]\nspeed_rpm = -5\n", "operating_point.sun_speed_rad_per_s", ""),
+    ("[operating_point]\nspeed_rpm = -5\n", "operating_point.speed_rpm", ">= 1 and <= 100000 (rpm)"),
     ("[sweeps]\ntorque_n_m = [100, 90]\n", "sweeps.torque_n_m", ""),
     ("[gearset\n", "case file", "Parse error"),
 ])
@@ -61,7 +61,7 @@ def test_bad_case_files(tmp_path, text, field, hint):
 
 
 def test_negative_viscosity_names_field_and_range():
-    with pytest.raises(InputError, match=r"lubricant.kinematic_viscosity_40_m2_per_s = -1e-05 is invalid: allowed a finite number > 0"):
+    with pytest.raises(InputError, match=r"lubricant.kinematic_viscosity_40_m2_per_s = -1e-05 is invalid: allowed a finite number >= 1e-06"):
         Lubricant(kinematic_viscosity_40_m2_per_s=-1e-5)
 
 
