@@ -28,7 +28,8 @@ def test_shorter_ring_addendum_is_not_needed_for_the_sun_mesh():
 @pytest.mark.parametrize("kwargs, field, words", [
     (dict(z_ring=95), "gearset.z_ring", "z_s + 2 z_p"),
     (dict(n_planets=7), "gearset.n_planets", "divisor of z_s + z_r = 120"),
-    (dict(module_m=-2e-3), "gearset.module_m", "> 1e-05"),
+    (dict(module_m=-2e-3), "gearset.module_m", ">= 0.0001"),
+    (dict(pressure_angle_rad=0.17453292519943295), "gearset.pressure_angle_rad", "base radius"),
     (dict(z_sun=12, z_planet=42, z_ring=96, n_planets=3), "gearset.x_sun", "undercut"),
     (dict(z_sun=20, z_planet=38, z_ring=96, n_planets=2, x_sun=1.0, x_planet=-1.0, x_ring=-1.0), "gearset.x_sun", "pointed"),
     (dict(bore_radius_sun_m=21e-3), "gearset.bore_radius_sun_m", "root radius"),
