@@ -82,6 +82,24 @@ def plot_profiles(profiles: AnalyticProfiles, path, title: str = "") -> Path:
     return path
 
 
+def _require_finite(prof: AnalyticProfiles) -> None:
+    """Refuse to write profiles holding NaN or inf, naming the operating point."""
+    import dataclasses
+
+    import numpy as np
+
+    from planetherm.errors import InputError
+
+    for m in prof.meshes:
+        bad = [f.name for f in dataclasses.fields(m) if isinstance(getattr(m, f.name), np.ndarray)
+               and getattr(m, f.name).dtype.kind == "f" and not np.all(np.isfinite(getattr(m, f.name)))]
+        if bad:
+            rpm = prof.sun_speed_rad_per_s * 60 / (2 * math.pi)
+            raise InputError(f"analytic profiles at {rpm:.6g} rpm, {prof.sun_torque_n_m:.6g} N·m",
+                             f"non-finite {m.mesh} " + ", ".join(bad[:4]),
+                             "a case and operating point whose profiles stay finite", "No file was written.")
+
+
 def write_analytic_profiles(case, speed_rpm: float | None = None, torque_n_m: float | None = None,
                             outdir=".", **options) -> dict:
     """Compute :func:`~planetherm.analytic.profiles.analytic_profiles` and write
@@ -107,5 +125,6 @@ def write_analytic_profiles(case, speed_rpm: float | None = None, torque_n_m: fl
     out.mkdir(parents=True, exist_ok=True)
     w = None if speed_rpm is None else float(speed_rpm) * 2 * math.pi / 60
     prof = analytic_profiles(case, w, torque_n_m, **options)
+    _require_finite(prof)
     return {"csv": write_profiles_csv(prof, out / "analytic_profiles.csv"),
             "png": plot_profiles(prof, out / "analytic_profiles.png"), "profiles": prof}

@@ -2,34 +2,43 @@
 
 A sweep visits parameter values in order (``direction="up"`` or ``"down"``) and carries the final
 state of each point forward as the initial state of the next (continuation of the attractor, so
-that up and down sweeps reveal hysteresis). For parallel runs the ordered values are split into
-contiguous chunks, one per task; each chunk starts from the system's default initial state.
+that up and down sweeps reveal hysteresis). The ordered values are split into contiguous chunks
+of at most :data:`CHAIN_POINTS` points (a fixed layout, whatever the number of workers), one task
+per chunk; each chunk starts from the system's default initial state. Results are therefore
+bit-identical for any worker count, and a resume may use another one.
 
 Executors: ``"process"`` (default, :class:`concurrent.futures.ProcessPoolExecutor`), ``"dask"``
 (``dask.distributed``; give ``scheduler`` = address string or a ``Client``), ``"serial"``.
 
-Checkpoints: with ``checkpoint_dir`` every finished point is written atomically as
-``<direction>_<index>.npz`` (arrays) and then ``<direction>_<index>.json`` (scalars; its presence
-marks the point done), each written to a temporary file and moved with :func:`os.replace`.
-No pickle. Re-running the same sweep loads finished points and computes only the rest.
+Checkpoints (:mod:`.checkpoints`): with ``checkpoint_dir`` every finished point is written
+atomically and checksummed; a rerun verifies them, discards bad ones with a warning, and
+computes only the rest. A lock file keeps two runs out of one folder. Every value is checked in
+the parent (by building its system) before any worker starts; local workers die with the parent.
 """
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
 import json
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from planetherm.errors import InputError
+from planetherm.workers import folder_lock, process_pool
+
 from .analysis import IMPACT_STATES
+from .checkpoints import point_tag, prune_points, read_manifest, read_point, write_manifest, write_point
 from .parameters import PlanetaryParameters, with_parameter
 from .response import ForcedSystem, planetary_system, steady_response
 
-__all__ = ["PlanetarySweep", "IndexSweep", "SweepSettings", "BifurcationResult", "bifurcation"]
+__all__ = ["PlanetarySweep", "IndexSweep", "SweepSettings", "BifurcationResult", "bifurcation",
+           "CHAIN_POINTS"]
+
+CHAIN_POINTS = 30  # longest continuation chain of one task (the chunk layout never depends on workers)
 
 
 @dataclass(frozen=True)
@@ -113,29 +122,18 @@ def _atomic_write_json(path, obj):
     os.replace(tmp, path)
 
 
-def _load_point(ckdir, tag):
-    js = os.path.join(ckdir, tag + ".json")
-    nz = os.path.join(ckdir, tag + ".npz")
-    if not (os.path.exists(js) and os.path.exists(nz)):
-        return None
-    try:
-        with open(js) as fh:
-            scal = json.load(fh)
-        with np.load(nz, allow_pickle=False) as d:
-            arrays = {k: d[k] for k in d.files}
-    except (OSError, ValueError, json.JSONDecodeError):
-        return None
-    return scal, arrays
-
-
-def _run_chunk(factory, values, indices, direction, settings, ckdir, max_new):
+def _run_chunk(factory, values, indices, direction, settings, ckdir, max_new, fingerprint=""):
     """Run contiguous sweep points in order, carrying the state; returns list of points."""
     out = []
     y = None
     new = 0
     for value, idx in zip(values, indices):
-        tag = f"{direction}_{idx:05d}"
-        got = _load_point(ckdir, tag) if ckdir else None
+        tag = point_tag(direction, idx)
+        got = None
+        if ckdir:
+            got = read_point(ckdir, tag, fingerprint=fingerprint, index=int(idx), value=float(value),
+                             n_record=settings.n_record)
+            got = got if isinstance(got, tuple) else None  # the parent pruned bad ones already
         if got is None:
             if max_new is not None and new >= max_new:
                 break
@@ -147,11 +145,14 @@ def _run_chunk(factory, values, indices, direction, settings, ckdir, max_new):
                                    rtol=settings.rtol, atol=settings.atol,
                                    n_max=settings.n_max, tol=settings.tol)
             scal, arrays = _summarise(resp)
+            if not (np.all(np.isfinite(arrays["strobe"])) and np.all(np.isfinite(arrays["y_final"]))):
+                raise InputError(f"{getattr(factory, 'name', 'parameter')} = {float(value)!r}",
+                                 "a response with NaN/inf states", "a sweep value whose response stays finite",
+                                 "The integration diverged; nothing was written for this point.")
             scal.update(value=float(value), index=int(idx), computed_pid=os.getpid(),
                         computed_at=time.time())
             if ckdir:
-                _atomic_write_npz(os.path.join(ckdir, tag + ".npz"), **arrays)
-                _atomic_write_json(os.path.join(ckdir, tag + ".json"), scal)
+                write_point(ckdir, tag, scal, arrays, fingerprint)
             got = (scal, arrays)
             new += 1
             got[0]["_new"] = True
@@ -223,10 +224,30 @@ def _chunks(order, n_chunks):
     return [list(c) for c in np.array_split(np.asarray(order), n_chunks) if len(c)]
 
 
-def _fingerprint(factory, values, direction, settings):
+def _fingerprint(factory, values, direction, settings, parts):
+    # the chunk layout fixes the continuation chains, so it is part of what a resume must match;
+    # the worker count is not
     txt = repr((factory, np.asarray(values, float).tolist(), direction,
-                dataclasses.asdict(settings)))
+                dataclasses.asdict(settings), [[int(i) for i in c] for c in parts]))
     return hashlib.sha256(txt.encode()).hexdigest()
+
+
+def _validate(factory, values, settings, parameter):
+    """Check every sweep argument here, in the parent, before any worker starts."""
+    if values.ndim != 1 or values.size == 0:
+        raise InputError("values", values.tolist(), "a non-empty 1-D sequence of numbers")
+    if not np.all(np.isfinite(values)):
+        raise InputError(parameter, values.tolist(), "finite values")
+    for name, lo in (("n_transient", 0), ("n_record", 1), ("n_dense", 1), ("n_max", 1)):
+        v = getattr(settings, name)
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not lo <= v <= 10**7:
+            raise InputError(name, v, f"an integer from {lo} to 1e7")
+    for name in ("rtol", "atol", "tol"):
+        v = getattr(settings, name)
+        if not (isinstance(v, (int, float)) and np.isfinite(v) and 0 < v < 1):
+            raise InputError(name, v, "a number > 0 and < 1")
+    for v in values:  # building each system validates the parameter name and every value
+        factory(v)
 
 
 def bifurcation(factory, values, *, parameter=None, direction="up", settings=None,
@@ -244,7 +265,7 @@ def bifurcation(factory, values, *, parameter=None, direction="up", settings=Non
     settings : :class:`SweepSettings` (or give its fields as keywords).
     executor : "process" | "dask" | "serial"; ``workers`` processes (default os.cpu_count());
         ``scheduler`` a dask address (e.g. "tcp://10.0.0.1:8786") or ``Client``.
-    chunks : number of contiguous chunks (default: number of workers).
+    chunks : number of contiguous chunks (default: ⌈K / CHAIN_POINTS⌉; never the worker count).
     checkpoint_dir : directory for resumable per-point checkpoints.
     max_new_points : stop each chunk after computing this many new points (a time box; the
         result is then marked incomplete and a later call resumes).
@@ -256,74 +277,96 @@ def bifurcation(factory, values, *, parameter=None, direction="up", settings=Non
         factory = PlanetarySweep(factory, parameter or "omega")
     parameter = parameter or getattr(factory, "name", None) or "parameter"
     settings = dataclasses.replace(settings or SweepSettings(), **setting_overrides)
-    values = np.asarray(values, float)
+    try:
+        values = np.asarray(values, float)
+    except (TypeError, ValueError):
+        raise InputError("values", values, "a sequence of numbers") from None
     if direction not in ("up", "down"):
-        from planetherm.errors import InputError
         raise InputError("direction", direction, "'up' or 'down'")
+    if executor not in ("process", "dask", "serial"):
+        raise InputError("executor", executor, "'process', 'dask' or 'serial'")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise InputError("workers", workers, "an integer >= 1")
+    _validate(factory, values, settings, parameter)
     order = np.argsort(values, kind="stable")
     if direction == "down":
         order = order[::-1]
-    if checkpoint_dir:
-        os.makedirs(checkpoint_dir, exist_ok=True)
-        fp = _fingerprint(factory, values, direction, settings)
-        man = os.path.join(checkpoint_dir, f"sweep_{direction}.json")
-        if os.path.exists(man):
-            with open(man) as fh:
-                old = json.load(fh)
-            if old.get("fingerprint") != fp:
-                from planetherm.errors import InputError
-                raise InputError("checkpoint_dir", checkpoint_dir,
-                                 "a directory of the same sweep (or an empty one)",
-                                 "it holds checkpoints of a different sweep")
-        else:
-            _atomic_write_json(man, {"fingerprint": fp, "parameter": parameter,
-                                     "values": values.tolist(), "direction": direction})
-    if executor == "serial":
-        workers = 1
-    workers = workers or os.cpu_count() or 1
-    parts = _chunks(order, chunks or workers)
-    tasks = [(factory, values[c], c, direction, settings, checkpoint_dir, max_new_points)
-             for c in parts]
-    def report():
-        if progress is not None and checkpoint_dir:
-            progress(_points_done(checkpoint_dir, direction), len(values))
+    n_chunks = chunks or -(-len(order) // CHAIN_POINTS)
+    parts = _chunks(order, n_chunks)
+    fp = _fingerprint(factory, values, direction, settings, parts)
+    workers = 1 if executor == "serial" else (workers or os.cpu_count() or 1)
+    lock = folder_lock(checkpoint_dir, "checkpoint_dir") if checkpoint_dir else contextlib.nullcontext()
+    with lock:
+        if checkpoint_dir:
+            _open_checkpoints(checkpoint_dir, fp, parameter, values, direction, settings)
+        tasks = [(factory, values[c], c, direction, settings, checkpoint_dir, max_new_points, fp)
+                 for c in parts]
+        results = _execute(tasks, executor, workers, scheduler, checkpoint_dir, direction, len(values),
+                           progress)
+    return _assemble(parameter, values, direction, results, settings, factory,
+                     time.perf_counter() - start)
 
-    if executor == "serial" or (executor == "process" and len(tasks) == 1 and workers == 1):
+
+def _open_checkpoints(ckdir, fp, parameter, values, direction, settings):
+    """Check the folder's manifest (refuse another sweep's folder), heal damaged files."""
+    man_path = os.path.join(ckdir, f"sweep_{direction}.json")
+    man = read_manifest(man_path)
+    if isinstance(man, str):
+        import warnings
+
+        from .checkpoints import CheckpointWarning
+
+        warnings.warn(f"checkpoint manifest {man_path} discarded ({man}); its points are recomputed",
+                      CheckpointWarning, stacklevel=3)
+        for n in os.listdir(ckdir):
+            if n.startswith(f"{direction}_"):
+                os.unlink(os.path.join(ckdir, n))
+        man = None
+    if man is not None and man["fingerprint"] != fp:
+        raise InputError("checkpoint_dir", ckdir, "a directory of the same sweep (or an empty one)",
+                         "it holds checkpoints of a different sweep")
+    if man is None:
+        write_manifest(man_path, {"fingerprint": fp, "parameter": parameter, "values": values.tolist(),
+                                  "direction": direction})
+    prune_points(ckdir, direction, values, fingerprint=fp, n_record=settings.n_record)
+
+
+def _execute(tasks, executor, workers, scheduler, ckdir, direction, total, progress):
+    def report():
+        if progress is not None and ckdir:
+            progress(_points_done(ckdir, direction), total)
+
+    if executor == "serial" or (executor == "process" and (len(tasks) == 1 or workers == 1)):
         results = []
         for t in tasks:
             results.append(_run_chunk(*t))
             report()
-    elif executor == "process":
+        return results
+    if executor == "process":
         from concurrent.futures import wait
 
-        with ProcessPoolExecutor(max_workers=min(workers, len(tasks))) as pool:
+        with process_pool(min(workers, len(tasks))) as pool:
             futs = [pool.submit(_run_chunk, *t) for t in tasks]
             pending = set(futs)
             while pending:
                 _, pending = wait(pending, timeout=1.0)
                 report()
-            results = [f.result() for f in futs]
-    elif executor == "dask":
-        from dask.distributed import Client, wait as dask_wait
+            return [f.result() for f in futs]
+    from dask.distributed import Client, wait as dask_wait
 
-        client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
-        try:
-            futs = [client.submit(_run_chunk, *t, pure=False) for t in tasks]
-            while not all(f.done() for f in futs):
-                try:
-                    dask_wait(futs, timeout=1.0)
-                except Exception:  # distributed raises its TimeoutError while waiting
-                    pass
-                report()
-            results = client.gather(futs)
-        finally:
-            if not isinstance(scheduler, Client):
-                client.close()
-    else:
-        from planetherm.errors import InputError
-        raise InputError("executor", executor, "'process', 'dask' or 'serial'")
-    return _assemble(parameter, values, direction, results, settings, factory,
-                     time.perf_counter() - start)
+    client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
+    try:
+        futs = [client.submit(_run_chunk, *t, pure=False) for t in tasks]
+        while not all(f.done() for f in futs):
+            try:
+                dask_wait(futs, timeout=1.0)
+            except Exception:  # distributed raises its TimeoutError while waiting
+                pass
+            report()
+        return client.gather(futs)
+    finally:
+        if not isinstance(scheduler, Client):
+            client.close()
 
 
 def _assemble(parameter, values, direction, results, settings, factory, wall):

@@ -5,7 +5,8 @@ inputs (:func:`canonical`), and stored as two files in ``<root>/<stage>/``:
 
 * ``<key>.npz`` -- the arrays of the result (``numpy.savez``, loaded with ``allow_pickle=False``);
 * ``<key>.json`` -- metadata: stage, key, the scalar results, the name, dtype and shape of every
-  array, and the SHA-256 and size of the ``.npz`` bytes.
+  array, the SHA-256 and size of the ``.npz`` bytes, and a SHA-256 of all its other fields
+  (``checksum``), so that an edited scalar is detected like a damaged array.
 
 Both are written to a temporary file in the same folder and moved into place with
 ``os.replace`` (atomic on POSIX and Windows), the ``.npz`` first: the ``.json`` is the commit
@@ -36,7 +37,7 @@ __all__ = ["Cache", "canonical", "canonical_json", "input_key"]
 
 log = logging.getLogger(__name__)
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2: the metadata carries a checksum of its own fields
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
 _SCALARS = (bool, int, float, str, type(None))
 _RESERVED = {"file", "allow_pickle"}  # keyword names of numpy.savez
@@ -146,6 +147,12 @@ def _from_json_scalar(v):
     return v
 
 
+def _meta_digest(meta: dict) -> str:
+    body = {k: v for k, v in meta.items() if k != "checksum"}
+    return hashlib.sha256(json.dumps(body, sort_keys=True, separators=(",", ":"),
+                                     allow_nan=False).encode("utf-8")).hexdigest()
+
+
 class Cache:
     """Content-addressed stage cache in a folder.
 
@@ -198,6 +205,10 @@ class Cache:
             return None
         try:
             meta = json.loads(meta_path.read_text(encoding="utf-8"))
+            if not isinstance(meta, dict):
+                raise ValueError(f"metadata is a JSON {type(meta).__name__}, not an object")
+            if meta.get("checksum") != _meta_digest(meta):
+                raise ValueError("metadata fails its checksum (edited or damaged)")
             if meta.get("format") != FORMAT_VERSION or meta.get("key") != key:
                 raise ValueError("metadata does not match the entry")
             data = npz_path.read_bytes()
@@ -215,7 +226,8 @@ class Cache:
             for name, value in meta["scalars"].items():
                 out[name] = _from_json_scalar(value)
             return out
-        except (OSError, ValueError, KeyError, TypeError, EOFError) as exc:
+        except (OSError, ValueError, KeyError, TypeError, EOFError, AttributeError,
+                UnicodeDecodeError) as exc:
             # a truncated/corrupt entry is a miss, never an error: drop it and recompute
             self.corrupt += 1
             log.warning("cache entry %s/%s is corrupt (%s); removing it and recomputing",
@@ -242,6 +254,7 @@ class Cache:
         }
         if inputs_summary is not None:
             meta["inputs"] = canonical(inputs_summary)
+        meta["checksum"] = _meta_digest(meta)
         text = json.dumps(meta, sort_keys=True, indent=1, allow_nan=False)
         write_atomic(npz_path, data)            # data first ...
         write_atomic(meta_path, text.encode("utf-8"))  # ... then the commit record

@@ -75,12 +75,23 @@ def save_sweep(sweep, path: Path) -> Path:
 def run_pipeline(case, outdir: Path, quick: bool = False, scheduler=None, workers=None,
                  case_path=None, profile: RunProfile | None = None) -> Path:
     """Run everything and write ``outdir``/report.html; returns its path."""
-    from planetherm.validation.dynamics_stage import run_dynamics_stage
-    from planetherm.validation.pipeline_report import write_report
-
     t_start = time.perf_counter()
     prof = profile or PROFILES["quick" if quick else "default"]
     outdir = Path(outdir)
+    if outdir.exists() and not outdir.is_dir():
+        from planetherm.errors import InputError
+
+        raise InputError("output folder", str(outdir), "a folder (or a path that does not exist yet)")
+    from planetherm.workers import folder_lock
+
+    with folder_lock(outdir, "output folder"):  # two runs never share a folder
+        return _run(case, outdir, prof, scheduler, workers, case_path, t_start)
+
+
+def _run(case, outdir, prof, scheduler, workers, case_path, t_start) -> Path:
+    from planetherm.validation.dynamics_stage import run_dynamics_stage
+    from planetherm.validation.pipeline_report import write_report
+
     (outdir / "data").mkdir(parents=True, exist_ok=True)
     (outdir / "figures").mkdir(parents=True, exist_ok=True)
     cache = Cache(outdir / "cache")

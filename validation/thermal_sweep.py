@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from planetherm.case import OperatingPoint
+from planetherm.errors import InputError
 from planetherm.validation.cache import Cache
 from planetherm.validation.progress import progress
 from planetherm.validation.thermal_chain import ChainSettings, thermal_chain
@@ -68,9 +69,26 @@ def _build_meshes_in_subprocess(gearset, size_factor: float, sector: bool = Fals
 
 
 def thermal_point(case, op: OperatingPoint, settings: ChainSettings, cache: Cache, meshes_fn) -> dict:
-    """One cached chain run; ``meshes_fn()`` builds the meshes only on a cache miss."""
+    """One cached chain run; ``meshes_fn()`` builds the meshes only on a cache miss.
+
+    A result with a NaN or infinite value is neither cached nor returned: :class:`InputError`
+    names the operating point and the first non-finite results.
+    """
     return cache.get_or_compute("thermal_chain", _inputs(case, op, settings),
-                                lambda: thermal_chain(case, op, meshes_fn(), settings), version=CHAIN_VERSION)
+                                lambda: finite_result(thermal_chain(case, op, meshes_fn(), settings),
+                                                      "thermal chain", op), version=CHAIN_VERSION)
+
+
+def finite_result(result: dict, stage: str, op: OperatingPoint) -> dict:
+    """``result`` unchanged if every float in it is finite; else :class:`InputError`."""
+    bad = [k for k, v in result.items()
+           if (isinstance(v, float) or (isinstance(v, np.ndarray) and v.dtype.kind in "fc"))
+           and not np.all(np.isfinite(v))]
+    if bad:
+        raise InputError(f"{stage} at {op.speed_rpm:.6g} rpm, {op.sun_torque_n_m:.6g} N·m", "non-finite "
+                         + ", ".join(bad[:5]), "an operating point and case whose results stay finite",
+                         "No result file was written; check the case's magnitudes.")
+    return result
 
 
 def _inputs(case, op, settings) -> dict:
@@ -138,9 +156,11 @@ def run_thermal_points(case, settings: ChainSettings, cache: Cache, ops, workers
             done[futures[fut]] = fut.result()
             bar.update(1)
     elif n_workers > 1 and root is not None:
-        from concurrent.futures import ProcessPoolExecutor, as_completed
+        from concurrent.futures import as_completed
 
-        with ProcessPoolExecutor(max_workers=n_workers) as pool:
+        from planetherm.workers import process_pool
+
+        with process_pool(n_workers) as pool:  # workers die with this process
             futures = {pool.submit(_chain_job, case, op, settings, root): op for op in todo}
             for fut in as_completed(futures):
                 done[futures[fut]] = fut.result()
