@@ -9,6 +9,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from planetherm.cli_args import float_in, int_in, output_file, output_folder, speed_rpm, torque_n_m
 from planetherm.errors import InputError
 
 __all__ = ["main"]
@@ -140,6 +141,10 @@ def cmd_meshstudy(args) -> int:
     return 0
 
 
+# > 0 and at most 10 (far elements ≤ 5 m); the element-count bound is checked before meshing
+SIZE_FACTOR = float_in(0.0, 10.0, lo_open=True)
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="planetherm", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
@@ -151,24 +156,25 @@ def build_parser() -> argparse.ArgumentParser:
         return sp
 
     sp = add("run", cmd_run, "full pipeline on both operating conditions; writes data, figures and an HTML report")
-    sp.add_argument("-o", "--output", default="planetherm-run", help="output folder")
+    sp.add_argument("-o", "--output", default="planetherm-run", type=output_folder, help="output folder")
     sp.add_argument("--quick", action="store_true", help="smoke-run profile: coarse meshes, few points")
     sp.add_argument("--scheduler", default=None, help="Dask scheduler address (default: local processes)")
-    sp.add_argument("--workers", type=int, default=None, help="local worker processes (default: CPU count)")
+    sp.add_argument("--workers", type=int_in(1, 1024), default=None,
+                    help="local worker processes (default: CPU count)")
     add("geometry", cmd_geometry, "print radii, contact ratios, line-of-action points, phasing and checks")
     sp = add("mesh", cmd_mesh, "mesh one gear with gmsh and write .msh (4.1) or .vtu")
     sp.add_argument("--gear", choices=("sun", "planet", "ring"), required=True)
-    sp.add_argument("--size-factor", type=float, default=1.0, help="scales every element size")
+    sp.add_argument("--size-factor", type=SIZE_FACTOR, default=1.0, help="scales every element size")
     sp.add_argument("--sector", action="store_true",
                     help="one tooth pitch with the periodic cuts cut_start / cut_end")
-    sp.add_argument("-o", "--output", required=True, help="FILE.msh or FILE.vtu")
+    sp.add_argument("-o", "--output", required=True, type=output_file, help="FILE.msh or FILE.vtu")
     sp = add("plot-set", cmd_plot_set, "draw the meshed set in mesh position to a PNG")
-    sp.add_argument("--size-factor", type=float, default=2.0)
-    sp.add_argument("-o", "--output", default="planetary-set.png")
+    sp.add_argument("--size-factor", type=SIZE_FACTOR, default=2.0)
+    sp.add_argument("-o", "--output", default="planetary-set.png", type=output_file)
     sp = add("analytic", cmd_analytic, "profiles along the line of action of both meshes (CSV + figure)")
-    sp.add_argument("--speed", type=float, default=5000.0, help="sun speed (rpm)")
-    sp.add_argument("--torque", type=float, default=100.0, help="sun torque (N·m)")
-    sp.add_argument("-o", "--output", default="planetherm-analytic")
+    sp.add_argument("--speed", type=speed_rpm, default=5000.0, help="sun speed (rpm)")
+    sp.add_argument("--torque", type=torque_n_m, default=100.0, help="sun torque (N·m)")
+    sp.add_argument("-o", "--output", default="planetherm-analytic", type=output_folder)
     sp = sub.add_parser("dynamics", help="bifurcation diagram with LLE over a parameter (data + figures)",
                         description="bifurcation diagram with LLE over a parameter (data + figures)")
     from planetherm.dynamics.cli_support import add_dynamics_arguments
@@ -182,16 +188,16 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--inputs", default=None, help="comma-separated input names (default: all)")
     sp.add_argument("--workers", type=int, default=None, help="local worker processes (default: CPU count)")
     sp = add("compare", cmd_compare, "FE against analytic thermal deformation along the meshing line")
-    sp.add_argument("--size-factor", type=float, default=None,
+    sp.add_argument("--size-factor", type=SIZE_FACTOR, default=None,
                     help="element-size scale (default: the run's, 0.177; sector models)")
     sp.add_argument("--full", action="store_true",
                     help="also solve the whole gears and show that they agree with the sector models "
                          "(at the default size factor the whole ring has 1.2e6 nodes: minutes)")
-    sp.add_argument("-o", "--output", default="planetherm-compare")
+    sp.add_argument("-o", "--output", default="planetherm-compare", type=output_folder)
     sp = add("meshstudy", cmd_meshstudy, "mesh-convergence study: observed order, Richardson, GCI")
     sp.add_argument("--size-factors", default="0.354,0.25,0.177",
                     help="comma-separated, coarse to fine (default: ending at the run's mesh)")
-    sp.add_argument("-o", "--output", default="planetherm-meshstudy")
+    sp.add_argument("-o", "--output", default="planetherm-meshstudy", type=output_folder)
     return p
 
 

@@ -39,9 +39,11 @@ def run_dynamics(output_dir, *, case=None, params=None, sweep="omega", start=0.5
     from .sweep import PlanetarySweep, bifurcation
 
     params = params if params is not None else parameters_for_case(case)
-    os.makedirs(output_dir, exist_ok=True)
     values = np.linspace(float(start), float(stop), int(points))
     factory = PlanetarySweep(params, sweep)
+    for v in values:  # every value is checked before the folder is made or a worker starts
+        factory(v)
+    os.makedirs(output_dir, exist_ok=True)
     executor = "dask" if scheduler else "process"
     results = []
     for d in (["up", "down"] if both else [direction]):
@@ -74,18 +76,20 @@ def run_dynamics(output_dir, *, case=None, params=None, sweep="omega", start=0.5
 
 def add_dynamics_arguments(parser):
     """Add the ``dynamics`` sub-command options to an argparse parser."""
+    from planetherm.cli_args import float_in, int_in, output_folder
+
     parser.add_argument("case", nargs="?", default=None, help="case TOML (default: reference)")
     parser.add_argument("--sweep", default="omega", help="parameter to sweep (default omega)")
-    parser.add_argument("--from", dest="start", type=float, default=0.5)
-    parser.add_argument("--to", dest="stop", type=float, default=2.0)
-    parser.add_argument("--points", type=int, default=101)
+    parser.add_argument("--from", dest="start", type=float_in(), default=0.5)
+    parser.add_argument("--to", dest="stop", type=float_in(), default=2.0)
+    parser.add_argument("--points", type=int_in(1, 100_000), default=101)
     parser.add_argument("--direction", choices=("up", "down"), default="up")
     parser.add_argument("--both", action="store_true", help="up and down sweeps")
-    parser.add_argument("--transient", type=int, default=500, help="transient mesh periods")
-    parser.add_argument("--record", type=int, default=200, help="recorded mesh periods")
-    parser.add_argument("--workers", type=int, default=None)
+    parser.add_argument("--transient", type=int_in(0, 10_000_000), default=500, help="transient mesh periods")
+    parser.add_argument("--record", type=int_in(1, 10_000_000), default=200, help="recorded mesh periods")
+    parser.add_argument("--workers", type=int_in(1, 1024), default=None)
     parser.add_argument("--scheduler", default=None, help="dask scheduler address")
-    parser.add_argument("-o", "--output", default="dynamics_out")
+    parser.add_argument("-o", "--output", default="dynamics_out", type=output_folder)
     return parser
 
 

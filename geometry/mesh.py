@@ -76,9 +76,33 @@ def mesh_sizes(gearset, gear: str, size_factor: float = 1.0, *, near_size_coef: 
         raise InputError("size_factor", size_factor,
                          f"<= {5 / far_size_coef:g} (far element size at most 5 m)")
     m = gearset.module_m
+    _check_element_count(gearset, gear, size_factor, size_factor * near_size_coef * m,
+                         size_factor * far_size_coef * m)
     circle = 2 * math.pi * _circle_radius(gearset, gear) / _CIRCLE_SEGMENTS
     return MeshSizes(size_factor * near_size_coef * m, size_factor * far_size_coef * m,
                      0.15 * m, 1.5 * m, size_factor * min(far_size_coef * m, circle))
+
+
+# upper estimate of the whole gear's 2-D triangles (it counts about 2.5 times the real number:
+# 6.2e6 for the ring at size factor 0.177, which has 1.2e6 nodes); beyond, memory runs out
+MAX_ELEMENTS = 30_000_000
+
+
+def _check_element_count(gearset, gear, size_factor, near, far):
+    """Refuse a mesh that would exceed :data:`MAX_ELEMENTS`, estimated before gmsh runs:
+    a 1.5 m band along the teeth at ``near``, the rest of the disc at ``far`` (equilateral
+    triangles, area √3/4·h²)."""
+    from .involute import gear_radii
+
+    r = gear_radii(gearset, gear)
+    r_out = max(r.tip_m, r.root_m, _circle_radius(gearset, gear))
+    band = 2 * math.pi * max(r.tip_m, r.root_m) * 1.5 * gearset.module_m
+    tri = math.sqrt(3) / 4
+    n = band / (tri * near ** 2) + math.pi * r_out ** 2 / (tri * far ** 2)
+    if n > MAX_ELEMENTS:
+        raise InputError("size_factor", size_factor,
+                         f"a size factor giving at most {MAX_ELEMENTS:.0e} elements (upper estimate)",
+                         f"About {n:.2g} elements estimated for the {gear}; use a larger size factor.")
 
 
 def _circle_radius(gearset, gear):
