@@ -124,7 +124,8 @@ def test_bad_results_and_stage_names(tmp_path):
 # ---------- corruption ----------
 
 @pytest.mark.parametrize("damage", ["truncate_npz", "flip_npz_byte", "delete_npz", "garble_json",
-                                    "wrong_shape_in_json"])
+                                    "wrong_shape_in_json", "json_list", "json_null", "json_number",
+                                    "edited_scalar", "edited_scalar_type", "swapped_npz", "non_utf8_json"])
 def test_corrupt_entry_is_detected_and_recomputed(tmp_path, caplog, damage):
     c = Cache(tmp_path)
     f = Counter(result())
@@ -140,6 +141,18 @@ def test_corrupt_entry_is_detected_and_recomputed(tmp_path, caplog, damage):
         npz.unlink()
     elif damage == "garble_json":
         meta.write_text(meta.read_text()[:-20])
+    elif damage in ("json_list", "json_null", "json_number"):
+        meta.write_text({"json_list": "[]", "json_null": "null", "json_number": "3"}[damage])
+    elif damage.startswith("edited_scalar"):  # a plausible edit (T_sun_base = 9999) must not be served
+        m = json.loads(meta.read_text())
+        m["scalars"]["max_k"] = 9999.0 if damage == "edited_scalar" else "9999"
+        meta.write_text(json.dumps(m))
+    elif damage == "swapped_npz":  # the arrays of another entry, with its own (valid) bytes
+        other = {"op": Op(3.0, 4.0)}
+        c.get_or_compute("stage", other, lambda: {**result(), "T": np.zeros(7)})
+        npz.write_bytes(c.paths("stage", c.key("stage", other))[0].read_bytes())
+    elif damage == "non_utf8_json":
+        meta.write_bytes(b"\xff\xfe" + meta.read_bytes())
     else:
         m = json.loads(meta.read_text())
         m["arrays"]["T"]["shape"] = [8]
@@ -149,6 +162,7 @@ def test_corrupt_entry_is_detected_and_recomputed(tmp_path, caplog, damage):
     assert f.calls == 2 and c.corrupt == 1
     assert "corrupt" in caplog.text
     np.testing.assert_array_equal(again["T"], result()["T"])
+    assert again["max_k"] == 360.0
     # the recomputed entry is sound and hits next time
     c.get_or_compute("stage", inputs, f)
     assert f.calls == 2 and c.hits == 1
