@@ -51,8 +51,10 @@ def processes_with(marker: str) -> list[int]:
 
 def run_killed(code: str, args: list, kills: int, window_s: tuple, seed: int):
     """Start ``python -c code args``, SIGKILL it ``kills`` times at random moments, each time
-    asserting that no process of it is left after 5 s; then let it finish."""
+    asserting that no process of it is left after 5 s; then let it finish. Returns the number
+    of kills that hit a running process."""
     rng = random.Random(seed)
+    hit = 0
     for _ in range(kills):
         marker = f"planetherm-kill-{uuid.uuid4().hex}"
         proc = subprocess.Popen([sys.executable, "-c", code, *args, marker],
@@ -62,6 +64,7 @@ def run_killed(code: str, args: list, kills: int, window_s: tuple, seed: int):
             break
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait()
+        hit += 1
         deadline = time.monotonic() + 5.0
         while processes_with(marker) and time.monotonic() < deadline:
             time.sleep(0.1)
@@ -69,13 +72,14 @@ def run_killed(code: str, args: list, kills: int, window_s: tuple, seed: int):
     proc = subprocess.run([sys.executable, "-c", code, *args, "final"], capture_output=True, text=True,
                           timeout=600)
     assert proc.returncode == 0, proc.stderr
+    return hit
 
 
 @pytest.mark.slow
 def test_sweep_killed_five_times_resumes_bit_identical(tmp_path):
     ck = tmp_path / "ck"
-    run_killed(SCRIPT.format(here=HERE, settings=SETTINGS), ["2", str(ck)], kills=5, window_s=(1.0, 4.0),
-               seed=13)
+    assert run_killed(SCRIPT.format(here=HERE, settings=SETTINGS), ["2", str(ck)], kills=5,
+                      window_s=(1.0, 4.0), seed=13) == 5
     resumed = BifurcationResult.load(str(ck), stem="result")
     factory = PlanetarySweep(rattling_parameters(), "omega")
     one = bifurcation(factory, VALUES, executor="serial", chunks=4, **SETTINGS)

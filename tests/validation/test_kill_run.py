@@ -1,0 +1,64 @@
+"""SIGKILL of ``planetherm run`` (the pipeline) five times at random moments: no process left
+after 5 s, and the resumed run's data bit-identical to uninterrupted runs with 1 and 2 workers.
+
+The report's figures are stubbed out in the child (they are drawn from the data compared here
+and take most of a run's time); every computing stage runs for real.
+"""
+import os
+import sys
+
+import numpy as np
+import pytest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "dynamics"))
+
+from test_kill import run_killed  # noqa: E402
+
+SCRIPT = """
+import sys
+from pathlib import Path
+import planetherm.dynamics.plots as plots
+import planetherm.validation.pipeline_report as report
+
+from matplotlib.figure import Figure
+
+class _Fig(Figure):
+    def savefig(self, *a, **k):
+        pass
+
+plots.plot_response_panel = lambda *a, **k: _Fig()
+report.write_report = lambda case, prof, s, t, dyn, outdir, elapsed: Path(outdir) / "report.html"
+from planetherm.case import load_case
+from planetherm.validation.pipeline import RunProfile, run_pipeline
+prof = RunProfile("tiny", size_factor=6.0, speeds_rpm=(5000.0, 10000.0), torques_n_m=(100.0, 300.0),
+                  omega_points=6, torque_points=4, n_transient=300, n_record=40)
+run_pipeline(load_case(), Path(sys.argv[2]), profile=prof, workers=int(sys.argv[1]))
+"""
+
+
+def _data(folder):
+    out = {}
+    for name in sorted(os.listdir(folder / "data")):
+        if name.endswith(".npz"):
+            with np.load(folder / "data" / name, allow_pickle=False) as d:
+                out.update({f"{name}:{k}": d[k] for k in d.files})
+    return out
+
+
+@pytest.mark.slow
+def test_run_killed_five_times_resumes_bit_identical(tmp_path):
+    import time
+
+    run_killed(SCRIPT, ["1", str(tmp_path / "one")], kills=0, window_s=(0, 0), seed=0)
+    t0 = time.monotonic()
+    run_killed(SCRIPT, ["2", str(tmp_path / "two")], kills=0, window_s=(0, 0), seed=0)
+    wall = time.monotonic() - t0
+    # kill moments scaled by this machine's run time, so that five kills fit in one run's work
+    assert run_killed(SCRIPT, ["2", str(tmp_path / "killed")], kills=5,
+                      window_s=(0.08 * wall, 0.22 * wall), seed=13) == 5
+    ref1, ref2, got = (_data(tmp_path / n) for n in ("one", "two", "killed"))
+    assert set(got) == set(ref1) == set(ref2) and len(got) > 20
+    for k in got:
+        assert np.array_equal(got[k], ref1[k], equal_nan=True), k
+        assert np.array_equal(got[k], ref2[k], equal_nan=True), k
