@@ -171,3 +171,37 @@ def test_unreadable_files_are_clean_errors(tmp_path):
         load_case(tmp_path / "deep.toml")
     with pytest.raises(InputError, match="readable"):
         load_case(tmp_path / "missing.toml")
+
+
+def test_a_new_section_with_number_or_keyword_fields_is_a_few_lines(monkeypatch):
+    # how the [thermal_state] section is meant to be added: a self-validating dataclass + a table entry
+    from dataclasses import dataclass
+
+    from planetherm import case_file as cf
+    from planetherm.errors import Problems
+
+    @dataclass(frozen=True)
+    class Toy:
+        assembly_temperature_k: object = 293.15
+        carrier_temperature_k: object = "oil"
+
+        def __post_init__(self):
+            p = Problems()
+            for name in ("assembly_temperature_k", "carrier_temperature_k"):
+                if not isinstance(getattr(self, name), str):
+                    p.range(f"toy.{name}", getattr(self, name), lo=200.0, hi=500.0)
+            p.raise_if_any()
+
+    kw = dict(quantity="temperature", kind="number_or_keyword", keywords=("assembly", "oil", "planet_mean"))
+    monkeypatch.setitem(cf.SECTIONS, "toy", cf.Section(Toy, (
+        cf.Key("assembly_temperature_k", **kw),
+        cf.Key("carrier_temperature_k", stem="carrier_temperature",
+               units=cf.CELSIUS_BARE + cf.QUANTITIES["temperature"], **kw))))
+    p = Problems()
+    got = cf._build("toy", {"assembly_temperature_c": 25, "carrier_temperature": "planet_mean"}, p)
+    assert not p and got == Toy(25 + 273.15, "planet_mean")
+    assert cf._build("toy", {"carrier_temperature": 40}, p) == Toy(293.15, 40 + 273.15) and not p
+    cf._build("toy", {"carrier_temperature": "oill", "assembly_temperature_c": 400}, p)
+    probs = {x.field: x for x in p.items}
+    assert "Did you mean 'oil'" in probs["toy.carrier_temperature"].hint
+    assert probs["toy.assembly_temperature_c"].allowed == "a finite number >= -73.15 and <= 226.85 (°C)"

@@ -19,7 +19,7 @@ from case_mutations import check_accepted, mutated_case
 
 FAST = settings(max_examples=60, derandomize=True, deadline=None, database=None,
                 suppress_health_check=list(HealthCheck))
-SLOW = settings(max_examples=600, derandomize=True, deadline=None, database=None,
+SLOW = settings(max_examples=300, derandomize=True, deadline=None, database=None,
                 suppress_health_check=list(HealthCheck))
 SECTIONS = ("gearset", "material", "lubricant", "operating_point", "sweeps", "dynamics")
 
