@@ -183,10 +183,11 @@ def build_parser() -> argparse.ArgumentParser:
     sp.set_defaults(func=cmd_dynamics)
     sp = add("sensitivity", cmd_sensitivity, "verdict of every claim under every reading at both ends of each "
              "uncertain input (reduced profile; resumable)")
-    sp.add_argument("-o", "--output", default="planetherm-run", help="output folder (a run folder: its report "
-                    "then lists the flips)")
+    sp.add_argument("-o", "--output", default="planetherm-run", type=output_folder,
+                    help="output folder (a run folder: its report then lists the flips)")
     sp.add_argument("--inputs", default=None, help="comma-separated input names (default: all)")
-    sp.add_argument("--workers", type=int, default=None, help="local worker processes (default: CPU count)")
+    sp.add_argument("--workers", type=int_in(1, 1024), default=None,
+                    help="local worker processes (default: CPU count)")
     sp = add("compare", cmd_compare, "FE against analytic thermal deformation along the meshing line")
     sp.add_argument("--size-factor", type=SIZE_FACTOR, default=None,
                     help="element-size scale (default: the run's, 0.177; sector models)")

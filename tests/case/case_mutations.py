@@ -187,13 +187,18 @@ def check_accepted(case, text: bytes) -> list[str]:
 
     bad = []
     data = tomllib.loads(text.decode("utf-8"))
-    for sec in ("gearset", "material", "lubricant", "operating_point", "sweeps", "dynamics"):
+    for sec in ("gearset", "material", "lubricant", "operating_point", "sweeps", "dynamics", "thermal_state",
+                "model"):
         obj = getattr(case, sec)
         for f in dataclasses.fields(obj):
             v = getattr(obj, f.name)
             vals = v if isinstance(v, tuple) else (v,)
             for x in vals:
-                if f.type in ("str",):
+                if x is None and "None" in str(f.type):  # an optional value not given
+                    ok = True
+                elif f.type == "object":  # a number or a keyword
+                    ok = isinstance(x, str) or (type(x) in (int, float) and math.isfinite(x))
+                elif f.type in ("str",):
                     ok = isinstance(x, str)
                 elif f.type == "int":
                     ok = type(x) is int

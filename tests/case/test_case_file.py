@@ -51,7 +51,9 @@ def test_every_field_has_a_key_and_every_hinted_key_loads(tmp_path):
         for key in sec.keys:
             unit = key.unit_list()[key.shown]
             v = getattr(obj, key.field)
-            if key.kind == "str":
+            if v is None:  # optional, not given in the reference case
+                continue
+            if key.kind == "str" or isinstance(v, str):
                 lines.append(f'{key.shown_key()} = "{v}"')
             elif key.kind == "floats":
                 lines.append(f"{key.shown_key()} = [{', '.join(repr(unit.from_si(x)) for x in v)}]")
@@ -61,9 +63,17 @@ def test_every_field_has_a_key_and_every_hinted_key_loads(tmp_path):
         got = getattr(c, name)
         for key in sec.keys:
             a, b = getattr(got, key.field), getattr(obj, key.field)
-            assert a == pytest.approx(b, rel=1e-12) if key.kind != "str" else a == b, key.field
+            assert a == pytest.approx(b, rel=1e-12) if isinstance(b, (int, float)) else a == b, key.field
     assert "conductivity_w_per_m_k" in known_keys("material")
     assert "reference_temperature_c" in known_keys("material")
+
+
+def test_number_or_keyword_temperatures(tmp_path):
+    c = _load(tmp_path, "[thermal_state]\nassembly_temperature_c = 25\ncarrier_temperature_c = 40\n"
+                        "housing_temperature_c = 'planet_mean'\ncarrier_expansion_per_c = 12e-6\n")
+    ts = c.thermal_state
+    assert ts.assembly_temperature_k == 25 + 273.15 and ts.carrier_temperature_k == 40 + 273.15
+    assert ts.housing_temperature_k == "planet_mean" and ts.carrier_expansion_per_k == 12e-6
 
 
 def test_rpm_keys(tmp_path):
@@ -97,6 +107,13 @@ def test_rpm_keys(tmp_path):
     ("[sweeps]\nspeed_rpm = [" + ", ".join(str(1000 + i) for i in range(201)) + "]", "sweeps.speed_rpm",
      "from 2 to 200 values"),
     ("[dynamics]\nomega_max = 1e300", "dynamics.omega_max", "<= 20"),
+    ("[dynamics]\nthermal_omega = 3", "dynamics.thermal_omega", "a string"),
+    ("[thermal_state]\ncarrier_temperature_c = 'oill'", "thermal_state.carrier_temperature_c", "Did you mean 'oil'"),
+    ("[thermal_state]\nhousing_temperature_c = true", "thermal_state.housing_temperature_c", "'planet_mean'"),
+    ("[thermal_state]\ncarrier_temperature_c = 600", "thermal_state.carrier_temperature_c", "<= 426.85 (°C)"),
+    ("[thermal_state]\nassembly_temperature_c = '20'", "thermal_state.assembly_temperature_c", "a number (°C)"),
+    ("[model]\nconvection_factor = '2'", "model.convection_factor", "a number"),
+    ("[model]\nmist_property_rule = 'dilut'", "model.mist_property_rule", "Did you mean 'dilute'"),
 ])
 def test_error_names_the_key_as_written_with_unit_and_value(tmp_path, line, key, words):
     probs = _problems(tmp_path, line + "\n")

@@ -21,7 +21,7 @@ FAST = settings(max_examples=60, derandomize=True, deadline=None, database=None,
                 suppress_health_check=list(HealthCheck))
 SLOW = settings(max_examples=300, derandomize=True, deadline=None, database=None,
                 suppress_health_check=list(HealthCheck))
-SECTIONS = ("gearset", "material", "lubricant", "operating_point", "sweeps", "dynamics")
+SECTIONS = ("gearset", "material", "lubricant", "operating_point", "sweeps", "dynamics", "thermal_state", "model")
 
 
 def _names_users_key(err: InputError, text: bytes) -> bool:

@@ -28,7 +28,7 @@ class _Fig(Figure):
         pass
 
 plots.plot_response_panel = lambda *a, **k: _Fig()
-report.write_report = lambda case, prof, s, t, dyn, outdir, elapsed: Path(outdir) / "report.html"
+report.write_report = lambda case, prof, s, t, dyn, outdir, elapsed, **kw: Path(outdir) / "report.html"
 from planetherm.case import load_case
 from planetherm.validation.pipeline import RunProfile, run_pipeline
 prof = RunProfile("tiny", size_factor=6.0, speeds_rpm=(5000.0, 10000.0), torques_n_m=(100.0, 300.0),
