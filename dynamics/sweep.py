@@ -234,8 +234,8 @@ def _fingerprint(factory, values, direction, settings, parts):
 
 def _validate(factory, values, settings, parameter):
     """Check every sweep argument here, in the parent, before any worker starts."""
-    if values.ndim != 1 or values.size == 0:
-        raise InputError("values", values.tolist(), "a non-empty 1-D sequence of numbers")
+    if values.ndim != 1:  # an empty sweep is allowed (an empty result, e.g. a range cut to nothing)
+        raise InputError("values", values.tolist(), "a 1-D sequence of numbers")
     if not np.all(np.isfinite(values)):
         raise InputError(parameter, values.tolist(), "finite values")
     for name, lo in (("n_transient", 0), ("n_record", 1), ("n_dense", 1), ("n_max", 1)):
@@ -336,6 +336,8 @@ def _execute(tasks, executor, workers, scheduler, ckdir, direction, total, progr
         if progress is not None and ckdir:
             progress(_points_done(ckdir, direction), total)
 
+    if not tasks:
+        return []
     if executor == "serial" or (executor == "process" and (len(tasks) == 1 or workers == 1)):
         results = []
         for t in tasks:

@@ -120,6 +120,11 @@ def test_results_do_not_depend_on_the_worker_count(tmp_path, factory):
     _same(rest, one)
 
 
+def test_an_empty_sweep_is_an_empty_result(factory):
+    res = bifurcation(factory, [], executor="process", workers=2, **FAST)
+    assert res.values.size == 0 and res.strobe.shape[0] == 0 and res.complete
+
+
 def test_default_chunking_is_fixed():
     from planetherm.dynamics.sweep import CHAIN_POINTS, _chunks
 
@@ -166,7 +171,7 @@ def test_input_error_survives_dask(factory):
 
 @pytest.mark.parametrize("kw, field", [
     (dict(values=[0.8, float("nan")]), "omega"),
-    (dict(values=[]), "values"),
+    (dict(values=[[0.8, 0.9]]), "values"),
     (dict(parameter_name="bogus"), "parameter"),
     (dict(n_record=0), "n_record"),
     (dict(workers=0), "workers"),

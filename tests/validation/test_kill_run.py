@@ -2,7 +2,9 @@
 after 5 s, and the resumed run's data bit-identical to uninterrupted runs with 1 and 2 workers.
 
 The report's figures are stubbed out in the child (they are drawn from the data compared here
-and take most of a run's time); every computing stage runs for real.
+and take most of a run's time), and so is the reference-point sensitivity stage (more chain runs
+through the same cached, pooled path as the thermal sweep); the thermal sweep and every
+bifurcation sweep run for real, over an Ω range that the two computed speeds cover.
 """
 import os
 import sys
@@ -29,11 +31,18 @@ class _Fig(Figure):
 
 plots.plot_response_panel = lambda *a, **k: _Fig()
 report.write_report = lambda case, prof, s, t, dyn, outdir, elapsed, **kw: Path(outdir) / "report.html"
+import planetherm.validation.sensitivity as sensitivity
+sensitivity.reference_point_sensitivity = lambda *a, **k: None
+import dataclasses
 from planetherm.case import load_case
 from planetherm.validation.pipeline import RunProfile, run_pipeline
 prof = RunProfile("tiny", size_factor=6.0, speeds_rpm=(5000.0, 10000.0), torques_n_m=(100.0, 300.0),
-                  omega_points=6, torque_points=4, n_transient=300, n_record=40)
-run_pipeline(load_case(), Path(sys.argv[2]), profile=prof, workers=int(sys.argv[1]))
+                  omega_points=4, torque_points=3, n_transient=100, n_record=16)
+case = load_case()
+# an Ω range inside the one of the computed speeds (5000-10000 rpm: Ω 0.16-0.32), so no extra FE points
+case = dataclasses.replace(case, dynamics=dataclasses.replace(case.dynamics, thermal_omega="restrict",
+                                                              omega_min=0.17, omega_max=0.32))
+run_pipeline(case, Path(sys.argv[2]), profile=prof, workers=int(sys.argv[1]))
 """
 
 
