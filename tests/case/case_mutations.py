@@ -29,6 +29,8 @@ ALIASES = {"_mm": ("_m", 1e-3), "_um": ("_mm", 1e-3), "_deg": ("_rad", math.pi /
            "_gpa": ("_pa", 1e9), "_cst": ("_m2_per_s", 1e-6), "_per_k": ("_per_c", 1.0),
            "_w_per_m_k": ("_w_per_m_c", 1.0), "_j_per_kg_k": ("_j_per_kg_c", 1.0)}
 INT_KEYS = {"z_sun", "z_planet", "z_ring", "n_planets"}
+# a temperature in °C or a keyword: a number in place of the keyword may be valid
+NUMBER_OR_KEYWORD = {"carrier_temperature_c", "housing_temperature_c"}
 
 
 def expected_si(key: str, value: float) -> float:
@@ -87,6 +89,12 @@ def _weird(r, old):
     return r.choice(choices)
 
 
+def _retag(key, value, tag):
+    if key in NUMBER_OR_KEYWORD and isinstance(value, (int, float)) and not isinstance(value, bool):
+        return "any"  # a number in °C where a keyword stood can be valid
+    return tag
+
+
 def _plausible(r, key, old):
     """An in-range change of ``old`` (may still be refused by cross-field geometry checks)."""
     if key in INT_KEYS:
@@ -128,6 +136,7 @@ def mutated_case(r) -> tuple[bytes, list]:
         old = table[k]
         if m < 0.45:
             table[k], tag = _weird(r, old if not isinstance(old, list) else old[0])
+            tag = _retag(k, table[k], tag)
             done.append((tag, f"{sec}.{k} = {table[k]!r}"))
         elif m < 0.55:
             table[k[:-1] + "x" if len(k) > 3 else k + "x"] = old
@@ -136,6 +145,7 @@ def mutated_case(r) -> tuple[bytes, list]:
             suf = next((s for s in ALIASES if k.endswith(s)), None)
             if suf is None or isinstance(old, list):
                 table[k], tag = _weird(r, old if not isinstance(old, list) else old[0])
+                tag = _retag(k, table[k], tag)
                 done.append((tag, f"{sec}.{k} = {table[k]!r}"))
                 continue
             alt, f = ALIASES[suf]
@@ -156,6 +166,7 @@ def mutated_case(r) -> tuple[bytes, list]:
             done.append(("ok", f"{sec}.{k} = {table[k]!r}"))
         else:
             table[k], tag = _weird(r, old if not isinstance(old, list) else old[0])
+            tag = _retag(k, table[k], tag)
             done.append((tag, f"{sec}.{k} = {table[k]!r}"))
     try:
         return to_toml(data).encode("utf-8", "surrogatepass"), done

@@ -71,3 +71,18 @@ def test_run_killed_five_times_resumes_bit_identical(tmp_path):
     for k in got:
         assert np.array_equal(got[k], ref1[k], equal_nan=True), k
         assert np.array_equal(got[k], ref2[k], equal_nan=True), k
+
+
+def test_two_runs_cannot_share_an_output_folder(tmp_path):
+    from planetherm.case import load_case
+    from planetherm.errors import InputError
+    from planetherm.validation.pipeline import run_pipeline
+    from planetherm.workers import folder_lock
+
+    with folder_lock(tmp_path / "run", "output folder"):  # another run holds it
+        with pytest.raises(InputError, match="no other run is using"):
+            run_pipeline(load_case(), tmp_path / "run", quick=True)
+    assert not (tmp_path / "run" / "data").exists()  # refused before any work
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(InputError, match="a folder"):
+        run_pipeline(load_case(), tmp_path / "file", quick=True)
