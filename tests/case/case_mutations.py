@@ -114,11 +114,11 @@ def mutated_case(r) -> tuple[bytes, list]:
                 "garbage": bytes(r.randrange(256) for _ in range(200))}[what]
         return data, [("bad", f"file: {what}")]
     data = reference_dict()
-    done = []
+    done, touched = [], set()
     for _ in range(r.randint(1, 3)):
         sec = r.choice([s for s in data if isinstance(data[s], dict)] or ["gearset"])
         table = data.setdefault(sec, {}) if isinstance(data.get(sec), dict) else {}
-        keys = list(table)
+        keys = [k for k in table if (sec, k) not in touched]  # a later edit must not undo an earlier one
         m = r.random()
         if not keys or m < 0.08:
             bad = r.choice(["section not a table", "unknown section", "title not a string"])
@@ -133,6 +133,7 @@ def mutated_case(r) -> tuple[bytes, list]:
             done.append(("bad", bad))
             break
         k = r.choice(keys)
+        touched.add((sec, k))
         old = table[k]
         if m < 0.45:
             table[k], tag = _weird(r, old if not isinstance(old, list) else old[0])
