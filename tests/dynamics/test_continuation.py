@@ -1,0 +1,125 @@
+"""Continuation of periodic orbits: Duffing folds against harmonic balance, the twin-well Duffing
+period-doubling cascade against a brute-force diagram, Neimark–Sacker at zero damping."""
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from planetherm.dynamics import bifurcation
+from planetherm.dynamics.continuation import continue_orbits
+from planetherm.dynamics.oscillators import DuffingFactory
+from planetherm.dynamics.shooting import monodromy, periodic_orbit
+from planetherm.errors import InputError
+
+from test_shooting import scipy_monodromy
+
+
+def harmonic_balance_folds(zeta, gamma, F, lo=0.5, hi=2.0):
+    """Fold frequencies of x'' + 2ζx' + x + γx³ = F cos Ωt by one-term harmonic balance
+    (Nayfeh & Mook 1979, §4.1.3): x = A cos(Ωt − θ) gives the frequency-response equation, a cubic
+    in a = A²,  (9γ²/16) a³ + (3γ/2)(1 − Ω²) a² + [(1 − Ω²)² + 4ζ²Ω²] a − F² = 0.
+    The folds are where two of its roots merge: the zeros of the cubic's discriminant in Ω."""
+    def disc(Om):
+        a, b = 9 * gamma ** 2 / 16, 1.5 * gamma * (1 - Om ** 2)
+        c, d = (1 - Om ** 2) ** 2 + 4 * zeta ** 2 * Om ** 2, -F ** 2
+        return (18 * a * b * c * d - 4 * b ** 3 * d + b ** 2 * c ** 2 - 4 * a * c ** 3
+                - 27 * a ** 2 * d ** 2)
+
+    Om = np.linspace(lo, hi, 20001)
+    D = disc(Om)
+    idx = np.nonzero(np.sign(D[1:]) != np.sign(D[:-1]))[0]
+    return [brentq(disc, Om[i], Om[i + 1], xtol=1e-14) for i in idx]
+
+
+DUFFING = dict(zeta=0.02, gamma=0.2, force=0.05)  # γF² = 5e-4: harmonic balance is accurate
+
+
+def test_duffing_folds_match_harmonic_balance_and_middle_branch_is_unstable():
+    hb = harmonic_balance_folds(DUFFING["zeta"], DUFFING["gamma"], DUFFING["force"])
+    assert len(hb) == 2
+    branch = continue_orbits(DuffingFactory("omega", **DUFFING), 0.8, [0.0, 0.0],
+                             stop=(0.8, 1.4), n_settle=300)
+    assert branch.stop_reason == "left the parameter range"
+    folds = branch.special_points("fold")
+    assert len(folds) == 2
+    assert not branch.special_points("period-doubling")
+    assert not branch.special_points("neimark-sacker")
+    # along the branch the upper (jump-down) fold comes first, then the lower (jump-up) one
+    np.testing.assert_allclose(sorted(f.value for f in folds), hb, rtol=1e-2)
+    for f in folds:
+        assert abs(f.critical - 1.0) < 1e-6
+    i1, i2 = sorted(f.index for f in folds)
+    # between the folds: the middle branch, one real multiplier > 1; outside: stable
+    assert not branch.stable[i1 + 1:i2 + 1].any()
+    mu_max = branch.multipliers[i1 + 1:i2 + 1, 0]
+    assert np.all(np.abs(mu_max.imag) < 1e-9) and np.all(mu_max.real > 1.0)
+    assert branch.stable[:i1 + 1].all() and branch.stable[i2 + 1:].all()
+    # the middle branch lies between the upper and lower amplitudes at the same Ω
+    om_mid = branch.values[(i1 + i2) // 2 + 1]
+    amp = branch.amplitude[:, 0]
+    on = [amp[s][np.argmin(np.abs(branch.values[s] - om_mid))]
+          for s in (slice(0, i1 + 1), slice(i1 + 1, i2 + 1), slice(i2 + 1, None))]
+    assert on[0] > on[1] > on[2]
+
+
+TWIN_WELL = dict(zeta=0.15, alpha=-1.0, gamma=1.0, omega=1.2)
+
+
+def test_twin_well_duffing_period_doubling_cascade_matches_brute_force():
+    """x'' + 0.3x' − x + x³ = F cos 1.2t: the period-doubling route to chaos of the twin-well
+    oscillator under growing F (Guckenheimer & Holmes 1983, *Nonlinear Oscillations, Dynamical
+    Systems, and Bifurcations of Vector Fields*, §2.2). Reference: a brute-force diagram of the
+    same equation (steady runs, state carried, period by return of the stroboscopic points)."""
+    factory = DuffingFactory("force", **TWIN_WELL)
+    branch = continue_orbits(factory, 0.2, [1.0, 0.0], stop=(0.2, 0.3), n_settle=200,
+                             max_doublings=2)
+    pds = sorted(branch.special_points("period-doubling"), key=lambda s: s.value)
+    assert [s.period_multiple for s in pds[:2]] == [1, 2]
+    values = np.round(np.arange(0.2, 0.2951, 0.0025), 6)
+    brute = bifurcation(factory, values, executor="serial", n_transient=600, n_record=64,
+                        lyapunov=None)
+    step = values[1] - values[0]
+    for sp, (k_before, k_after) in zip(pds[:2], [(1, 2), (2, 4)]):
+        first_after = values[np.nonzero(brute.period == k_after)[0][0]]
+        last_before = values[np.nonzero(brute.period == k_before)[0][-1]]
+        # critical slowing down (|μ| → 1) blurs the brute-force transition by one grid step
+        assert last_before - step <= sp.value <= first_after + step
+        # multiplier −1 at the located point, checked with the independent scipy monodromy
+        M = scipy_monodromy(factory(sp.value), sp.state, sp.period_multiple)
+        assert np.min(np.abs(np.linalg.eigvals(M) + 1.0)) < 1e-5
+    # the branch switched to at the first doubling leads to the brute-force period-2 orbit
+    doubled = [b for b in branch.all_branches() if b.period_multiple == 2][0]
+    at = 0.275
+    assert doubled.values.min() < at < doubled.values.max()
+    j = int(np.argmin(np.abs(doubled.values - at)))
+    orbit = periodic_orbit(factory(at), doubled.states[j], period_multiple=2)
+    assert orbit.converged and orbit.stable
+    k = int(np.argmin(np.abs(values - at)))
+    assert brute.period[k] == 2
+    y1, _, _ = monodromy(factory(at), orbit.state, 1)
+    pts_brute = brute.strobe[k, -2:, :]
+    d = min(np.max(np.abs(pts_brute - np.array([orbit.state, y1]))),
+            np.max(np.abs(pts_brute - np.array([y1, orbit.state]))))
+    assert d < 1e-6
+    # Feigenbaum: the ratio of successive doubling intervals approaches δ = 4.669...
+    if len(pds) >= 3:
+        ratio = (pds[1].value - pds[0].value) / (pds[2].value - pds[1].value)
+        assert 3.5 < ratio < 6.0
+
+
+def test_neimark_sacker_detected_where_damping_changes_sign():
+    """x'' + 2ζx' + x = 0.1 cos 1.3t continued in ζ: the multipliers exp((−ζ ± i√(1−ζ²)) T) leave
+    the unit circle as a complex pair exactly at ζ = 0 (closed form)."""
+    branch = continue_orbits(DuffingFactory("zeta", gamma=0.0, force=0.1, omega=1.3), 0.05,
+                             [0.0, 0.0], stop=(-0.05, 0.05), direction=-1, step=0.02)
+    ns = branch.special_points("neimark-sacker")
+    assert len(ns) == 1 and not branch.special_points("fold")
+    assert abs(ns[0].value) < 1e-8
+    T = 2 * np.pi / 1.3
+    assert abs(abs(ns[0].critical) - 1.0) < 1e-8
+    assert abs(abs(np.angle(ns[0].critical)) - np.mod(T, 2 * np.pi)) < 1e-6 or abs(
+        abs(np.angle(ns[0].critical)) - (2 * np.pi - np.mod(T, 2 * np.pi))) < 1e-6
+
+
+def test_start_outside_range_is_rejected():
+    with pytest.raises(InputError, match="start"):
+        continue_orbits(DuffingFactory(), 2.0, [0.0, 0.0], stop=(0.5, 1.5))
