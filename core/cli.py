@@ -93,6 +93,12 @@ def cmd_dynamics(args) -> int:
     return dynamics_command(args)
 
 
+def cmd_map(args) -> int:
+    from planetherm.dynamics.map_cli import map_command
+
+    return map_command(args)
+
+
 def cmd_run(args) -> int:
     from planetherm.validation.pipeline import run_pipeline
 
@@ -188,6 +194,12 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--inputs", default=None, help="comma-separated input names (default: all)")
     sp.add_argument("--workers", type=int_in(1, 1024), default=None,
                     help="local worker processes (default: CPU count)")
+    sp = sub.add_parser("map", help="speed × torque operating map: motion type and impact state (data + figure)",
+                        description="speed × torque operating map: motion type and impact state (data + figure)")
+    from planetherm.dynamics.map_cli import add_map_arguments
+
+    add_map_arguments(sp)
+    sp.set_defaults(func=cmd_map)
     sp = add("compare", cmd_compare, "FE against analytic thermal deformation along the meshing line")
     sp.add_argument("--size-factor", type=SIZE_FACTOR, default=None,
                     help="element-size scale (default: the run's, 0.177; sector models)")

@@ -3,8 +3,12 @@
 Layers: :mod:`.integrator` (Dormand–Prince 5(4), numba, knows nothing of gears) and
 :mod:`.lyapunov` (periodic runs, largest Lyapunov exponent) for any ODE; :mod:`.parameters` and
 :mod:`.model` (the planetary equations); :mod:`.response`, :mod:`.analysis`, :mod:`.sweep`
-(Poincaré, classification, impact states, bifurcation sweeps); :mod:`.plots` (figures, lazy
-matplotlib); :mod:`.cli_support` (the ``planetherm dynamics`` command).
+(Poincaré, classification, impact states, bifurcation sweeps); :mod:`.shooting` (periodic orbits,
+Floquet multipliers), :mod:`.continuation` (branches through folds, period doubling,
+Neimark–Sacker), :mod:`.updown` (up/down sweeps, hysteresis), :mod:`.operating_map` (speed ×
+torque maps); :mod:`.oscillators` (reference Duffing oscillator); :mod:`.plots`,
+:mod:`.branch_plots`, :mod:`.map_plots` (figures, lazy matplotlib); :mod:`.cli_support` and
+:mod:`.map_cli` (the ``planetherm dynamics`` and ``planetherm map`` commands).
 """
 from .analysis import (IMPACT_STATES, ImpactState, MotionClass, Spectrum, classify_motion,
                        detect_period, impact_state, spectrum, zero_one_test)
@@ -19,6 +23,11 @@ from .parameters import (MeshParameters, MeshStiffness, PlanetaryParameters,
 from .response import ForcedSystem, SteadyResponse, planetary_system, steady_response
 from .sweep import (BifurcationResult, IndexSweep, PlanetarySweep, SweepSettings,
                     bifurcation)
+from .shooting import PeriodicOrbit, floquet_stability, monodromy, periodic_orbit
+from .continuation import Branch, ContinuationSettings, SpecialPoint, continue_orbits
+from .updown import HysteresisInterval, UpDownResult, up_down_sweep
+from .operating_map import (MOTION_TYPES, OperatingMap, PlanetaryOperatingFactory,
+                            operating_map)
 
 __all__ = [
     "integrate", "Solution", "ode_function", "ode_jacobian", "RHS_SIGNATURE", "JAC_SIGNATURE",
@@ -31,6 +40,10 @@ __all__ = [
     "Spectrum", "detect_period", "zero_one_test", "classify_motion", "MotionClass",
     "impact_state", "ImpactState", "IMPACT_STATES", "bifurcation", "BifurcationResult",
     "PlanetarySweep", "IndexSweep", "SweepSettings", "run_dynamics",
+    "periodic_orbit", "PeriodicOrbit", "monodromy", "floquet_stability", "continue_orbits",
+    "Branch", "SpecialPoint", "ContinuationSettings", "up_down_sweep", "UpDownResult",
+    "HysteresisInterval", "operating_map", "OperatingMap", "PlanetaryOperatingFactory",
+    "MOTION_TYPES",
 ]
 
 
