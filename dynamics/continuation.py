@@ -109,6 +109,7 @@ class _Point:
     X: np.ndarray
     M: np.ndarray
     t: np.ndarray
+    J: np.ndarray = None
 
 
 class _Problem:
@@ -137,20 +138,56 @@ class _Problem:
             t = -t
         return t / np.linalg.norm(t)
 
-    def correct(self, X_pred, t):
-        """Newton on [G; t·(X − X_pred)] = 0; returns (point or None, iterations)."""
+    def residual(self, X):
+        """G(y, λ) alone (one plain flow)."""
+        system = self.factory(float(X[-1]))
+        y_end, nf = _flow(system, X[:-1], 0.0, self.k * system.period, self.s.rtol, self.s.atol)
+        self.nfev += nf
+        return y_end - X[:-1]
+
+    def _converged(self, G, X):
+        return np.max(np.abs(G)) <= self.s.newton_tol * max(1.0, float(np.max(np.abs(X[:-1]))))
+
+    def correct(self, X_pred, t, J_chord=None):
+        """Corrector on [G; t·(X − X_pred)] = 0; returns (point or None, iterations).
+
+        With ``J_chord`` (the Jacobian at the previous point) a chord iteration first: one
+        factorisation, one plain flow per iteration, the monodromy only at the converged point
+        (about n times cheaper per iteration); full Newton if the chord stalls."""
+        from scipy.linalg import lu_factor, lu_solve
+
+        if J_chord is not None:
+            X = X_pred.copy()
+            try:
+                lu = lu_factor(np.vstack([J_chord, t[None, :]]))
+                last = np.inf
+                for it in range(1, self.s.max_newton + 3):
+                    G = self.residual(X)
+                    if not np.all(np.isfinite(G)):
+                        break
+                    if self._converged(G, X):
+                        G, J, M = self.residual_and_jacobian(X)
+                        if self._converged(G, X):
+                            return _Point(X, M, self.tangent(J, t), J), it
+                        break
+                    dX = lu_solve(lu, -np.concatenate([G, [np.dot(t, X - X_pred)]]))
+                    size = float(np.max(np.abs(dX)))
+                    if not size < 0.5 * last:  # not contracting fast enough: full Newton
+                        break
+                    last = size
+                    X = X + dX
+            except (FloatingPointError, ValueError, np.linalg.LinAlgError):
+                pass
         X = X_pred.copy()
-        n = X.size - 1
         for it in range(1, self.s.max_newton + 1):
             try:
                 G, J, M = self.residual_and_jacobian(X)
-            except FloatingPointError:
+            except (FloatingPointError, ValueError):  # ValueError: InputError of the factory
                 return None, it
             if not np.all(np.isfinite(G)):
                 return None, it
-            scale = max(1.0, float(np.max(np.abs(X[:n]))))
-            if np.max(np.abs(G)) <= self.s.newton_tol * scale:
-                return _Point(X, M, self.tangent(J, t)), it
+            if self._converged(G, X):
+                return _Point(X, M, self.tangent(J, t), J), it
             A = np.vstack([J, t[None, :]])
             rhs = -np.concatenate([G, [np.dot(t, X - X_pred)]])
             try:
@@ -200,7 +237,7 @@ def _locate(prob: _Problem, kind, a: _Point, b: _Point, h_ab, index):
         s = s1 - f1 * (s1 - s0) / (f1 - f0)
         if not (min(s0, s1) < s < max(s0, s1)):
             s = 0.5 * (s0 + s1)
-        pt, _ = prob.correct(a.X + s * a.t, a.t)
+        pt, _ = prob.correct(a.X + s * a.t, a.t, a.J)
         if pt is None:
             break
         fs = _psi(kind, pt)
@@ -255,7 +292,7 @@ def _switch_to_doubled(prob: _Problem, sp: SpecialPoint, bounds, eps_rel=1e-2):
         for _ in range(prob.s.max_newton + 4):
             try:
                 G, J, M = prob2.residual_and_jacobian(X)
-            except FloatingPointError:
+            except (FloatingPointError, ValueError):
                 break
             c = np.dot(v, X[:n] - y_star) - amp
             scale = max(1.0, float(np.max(np.abs(X[:n]))))
@@ -263,7 +300,7 @@ def _switch_to_doubled(prob: _Problem, sp: SpecialPoint, bounds, eps_rel=1e-2):
                 if not (bounds[0] <= X[-1] <= bounds[1]):
                     break
                 ref = np.concatenate([v, [0.0]])
-                pt = _Point(X, M, prob2.tangent(J, ref))
+                pt = _Point(X, M, prob2.tangent(J, ref), J)
                 prob.nfev += prob2.nfev
                 return prob2, pt
             A = np.vstack([J, np.concatenate([v, [0.0]])[None, :]])
@@ -277,7 +314,8 @@ def _switch_to_doubled(prob: _Problem, sp: SpecialPoint, bounds, eps_rel=1e-2):
     return None, None
 
 
-def _run(prob: _Problem, first: _Point, bounds, parameter, doublings_left, switch_doubling):
+def _run(prob: _Problem, first: _Point, bounds, parameter, doublings_left, switch_doubling,
+         progress=None):
     s = prob.s
     start = time.perf_counter()
     pts, steps = [first], []
@@ -286,7 +324,7 @@ def _run(prob: _Problem, first: _Point, bounds, parameter, doublings_left, switc
     specials = []
     while len(pts) < s.max_points:
         a = pts[-1]
-        pt, iters = prob.correct(a.X + h * a.t, a.t)
+        pt, iters = prob.correct(a.X + h * a.t, a.t, a.J)
         ok = pt is not None and np.dot(pt.t, a.t) >= s.min_cos_turn
         if not ok:
             h *= 0.5
@@ -298,10 +336,12 @@ def _run(prob: _Problem, first: _Point, bounds, parameter, doublings_left, switc
             specials.append(_locate(prob, kind, a, pt, h, len(pts) - 1))
         pts.append(pt)
         steps.append(h)
+        if progress is not None:
+            progress(prob.k, len(pts), float(pt.X[-1]), h, iters)
         if not (bounds[0] <= pt.X[-1] <= bounds[1]):
             reason = "left the parameter range"
             break
-        h = min(h * 1.5, s.max_step) if iters <= 3 else (h * 0.7 if iters >= 6 else h)
+        h = min(h * 1.5, s.max_step) if iters <= 4 else (h * 0.7 if iters >= 8 else h)
     X = np.array([p.X for p in pts])
     k = prob.k
     strobe, amp = zip(*(_strobe_and_amplitude(prob.factory, x, k, s) for x in X))
@@ -314,7 +354,7 @@ def _run(prob: _Problem, first: _Point, bounds, parameter, doublings_left, switc
             prob2, pt2 = _switch_to_doubled(prob, sp, bounds)
             if prob2 is not None:
                 children.append(_run(prob2, pt2, bounds, parameter, doublings_left - 1,
-                                     switch_doubling))
+                                     switch_doubling, progress))
     return Branch(parameter, k, X[:, -1].copy(), X[:, :-1].copy(), np.array(strobe),
                   np.array(amp), np.array(mus), np.array(stab, bool), tuple(specials),
                   tuple(children), reason, prob.nfev, time.perf_counter() - start)
@@ -322,7 +362,7 @@ def _run(prob: _Problem, first: _Point, bounds, parameter, doublings_left, switc
 
 def continue_orbits(factory, start, guess, *, stop, parameter=None, period_multiple=1,
                     direction=1, settings=None, n_settle=0, switch_doubling=True,
-                    max_doublings=1, **setting_overrides) -> Branch:
+                    max_doublings=1, progress=None, **setting_overrides) -> Branch:
     """Continue the k-periodic orbit through ``start`` over the parameter range ``stop``.
 
     Parameters
@@ -336,6 +376,8 @@ def continue_orbits(factory, start, guess, *, stop, parameter=None, period_multi
     settings : :class:`ContinuationSettings` (or its fields as keywords).
     switch_doubling, max_doublings : at each period doubling, switch to and continue the
         doubled orbit, down to ``max_doublings`` levels of the cascade.
+    progress : optional ``progress(k, n_points, value, step, newton_iterations)`` called after
+        every accepted point.
 
     Returns
     -------
@@ -365,5 +407,5 @@ def continue_orbits(factory, start, guess, *, stop, parameter=None, period_multi
     _, J, M = prob.residual_and_jacobian(X0)
     ref = np.zeros(X0.size)
     ref[-1] = direction
-    first = _Point(X0, M, prob.tangent(J, ref))
-    return _run(prob, first, (lo, hi), parameter, int(max_doublings), switch_doubling)
+    first = _Point(X0, M, prob.tangent(J, ref), J)
+    return _run(prob, first, (lo, hi), parameter, int(max_doublings), switch_doubling, progress)

@@ -123,3 +123,32 @@ def test_neimark_sacker_detected_where_damping_changes_sign():
 def test_start_outside_range_is_rejected():
     with pytest.raises(InputError, match="start"):
         continue_orbits(DuffingFactory(), 2.0, [0.0, 0.0], stop=(0.5, 1.5))
+
+
+def test_torque_continuation_of_the_linear_planetary_set_follows_the_static_compliance():
+    """Loaded set, constant stiffness, meshes always in contact (linear): continued in torque,
+    the mean sun–planet deflection of the orbit is b + T/(N r_bs k_sp) (statics: each of the N
+    meshes carries T/(N r_bs)), and the multipliers do not change (no bifurcation)."""
+    from planetherm.dynamics import PlanetarySweep, mesh_quantities, pack_parameters
+    from planetherm.dynamics.shooting import orbit_samples
+
+    from test_shooting import _loaded_linear_planetary
+
+    params = _loaded_linear_planetary(0.83)
+    factory = PlanetarySweep(params, "torque")
+    branch = continue_orbits(factory, 100.0, factory(100.0).y0, stop=(100.0, 300.0), step=20.0,
+                             max_step=60.0)
+    assert branch.stop_reason == "left the parameter range" and not branch.special
+    n, bc = params.n_planets, params.reference_length
+    b = params.sun_planet.backlash_per_planet(n)[0]
+    for j in (0, branch.values.size // 2, branch.values.size - 2):
+        T = branch.values[j]
+        system = factory(T)
+        orbit = periodic_orbit(system, branch.states[j])
+        t, Y = orbit_samples(system, orbit, 128)
+        d = mesh_quantities(pack_parameters(system.params), t, Y).deflection_all[0].mean(axis=0)
+        ref = (b + T / (n * params.sun_planet.base_radius_1_m * params.sun_planet.stiffness.mean)
+               ) / bc
+        np.testing.assert_allclose(d, ref, rtol=1e-8)
+        np.testing.assert_allclose(np.abs(branch.multipliers[j]), np.abs(branch.multipliers[0]),
+                                   rtol=1e-7)
