@@ -30,9 +30,13 @@ def _times(fn):
     return out, time.perf_counter() - w, time.process_time() - c
 
 
+_T0 = time.perf_counter()
+
+
 def _progress(k, n, value, step, iterations):
-    if n % 100 == 0:
-        print(f"   ... P{k} branch, {n} orbits, Omega = {value:.4f}", flush=True)
+    if n % 100 == 0 or n < 2:
+        print(f"   ... {time.perf_counter() - _T0:7.1f} s  P{k} branch, {n} orbits, Omega = {value:.4f}",
+              flush=True)
 
 
 def main():
@@ -47,7 +51,6 @@ def main():
     ap.add_argument("--skip-map", action="store_true")
     args = ap.parse_args()
 
-    from planetherm.case import load_case
     from planetherm.dynamics import PlanetarySweep, bifurcation
     from planetherm.dynamics.continuation import continue_orbits
     from planetherm.dynamics.map_cli import case_parameters

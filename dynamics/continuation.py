@@ -26,7 +26,7 @@ it. At a period doubling the branch is switched to the doubled orbit: with v the
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -315,10 +315,11 @@ def _switch_to_doubled(prob: _Problem, sp: SpecialPoint, bounds, eps_rel=1e-2):
 
 
 def _run(prob: _Problem, first: _Point, bounds, parameter, doublings_left, switch_doubling,
-         progress=None):
+         progress=None, doubled=False):
     s = prob.s
+    split = []
     start = time.perf_counter()
-    pts, steps = [first], []
+    pts = [first]
     h = s.step
     reason = "max_points"
     specials = []
@@ -335,12 +336,27 @@ def _run(prob: _Problem, first: _Point, bounds, parameter, doublings_left, switc
         for kind in _events(a, pt):
             specials.append(_locate(prob, kind, a, pt, h, len(pts) - 1))
         pts.append(pt)
-        steps.append(h)
         if progress is not None:
             progress(prob.k, len(pts), float(pt.X[-1]), h, iters)
         if not (bounds[0] <= pt.X[-1] <= bounds[1]):
             reason = "left the parameter range"
             break
+        if len(pts) > 10 and np.linalg.norm(pt.X - first.X) < 0.5 * h:
+            reason = "closed branch"
+            break
+        if doubled:
+            # a doubled branch ends where it rejoins the period-k/2 branch (at another period
+            # doubling of it): the split ‖P^{k/2}(y) − y‖ has a deep minimum there, beyond
+            # which the corrector would follow the parent or the orbit's time-shifted copy
+            system = prob.factory(float(pt.X[-1]))
+            y = pt.X[:-1]
+            y_half, nf = _flow(system, y, 0.0, prob.k // 2 * system.period, s.rtol, s.atol)
+            prob.nfev += nf
+            split.append(float(np.max(np.abs(y_half - y))) / max(1.0, float(np.max(np.abs(y)))))
+            if split[-1] < 1e-7 or (len(split) >= 3 and split[-2] < min(split[-3], split[-1])
+                                    and split[-2] < 0.05 * max(split)):
+                reason = "rejoined the period-k/2 branch"
+                break
         h = min(h * 1.5, s.max_step) if iters <= 4 else (h * 0.7 if iters >= 8 else h)
     X = np.array([p.X for p in pts])
     k = prob.k
@@ -351,10 +367,14 @@ def _run(prob: _Problem, first: _Point, bounds, parameter, doublings_left, switc
         for sp in specials:
             if sp.kind != "period-doubling":
                 continue
+            # a doubled branch that rejoined this one at this doubling is already known
+            if any(c.stop_reason.startswith("rejoined") and abs(c.values[-1] - sp.value)
+                   < 2 * s.max_step for c in children):
+                continue
             prob2, pt2 = _switch_to_doubled(prob, sp, bounds)
             if prob2 is not None:
                 children.append(_run(prob2, pt2, bounds, parameter, doublings_left - 1,
-                                     switch_doubling, progress))
+                                     switch_doubling, progress, doubled=True))
     return Branch(parameter, k, X[:, -1].copy(), X[:, :-1].copy(), np.array(strobe),
                   np.array(amp), np.array(mus), np.array(stab, bool), tuple(specials),
                   tuple(children), reason, prob.nfev, time.perf_counter() - start)

@@ -147,7 +147,14 @@ def monodromy(system: ForcedSystem, y0, period_multiple=1, *, t0=0.0, rtol=1e-10
 
 def periodic_orbit(system: ForcedSystem, guess, period_multiple=1, *, tol=1e-9, max_iter=30,
                    rtol=1e-10, atol=1e-12, n_settle=0) -> PeriodicOrbit:
-    """Periodic orbit of ``period_multiple`` forcing periods by Newton shooting (module docstring).
+    """Periodic orbit of ``period_multiple`` forcing periods by Newton shooting (Seydel 2010,
+    §7.3): Newton on P^k(y) − y = 0 with the Jacobian M − I, M the monodromy matrix from the
+    variational equations.
+
+    No saltation matrix is needed (module docstring): the planetary vector field is continuous
+    and piecewise smooth in the state (backlash dead zone, friction on the elastic load), so
+    f⁺ = f⁻ on the state-dependent kinks, and the stiffness-wave and friction-direction jumps
+    happen at state-independent instants, so ∂t_s/∂y = 0; in both cases S = I.
 
     Parameters
     ----------
