@@ -34,7 +34,7 @@ _T0 = time.perf_counter()
 
 
 def _progress(k, n, value, step, iterations):
-    if n % 100 == 0 or n < 2:
+    if n % 100 == 0 or n == 2:
         print(f"   ... {time.perf_counter() - _T0:7.1f} s  P{k} branch, {n} orbits, Omega = {value:.4f}",
               flush=True)
 
@@ -93,12 +93,18 @@ def main():
             row, rwall, _ = _times(lambda: operating_map(fac, speeds, torques[:1],
                                                          executor="serial"))
             per_cell = rwall / speeds.size
+            import resource
+
+            child0 = resource.getrusage(resource.RUSAGE_CHILDREN)
             omap, wall, _ = _times(lambda: operating_map(
                 fac, speeds, torques, executor="process", workers=args.workers,
                 checkpoint_dir=os.path.join(tmp, "ck")))
+            child1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (child1.ru_utime + child1.ru_stime) - (child0.ru_utime + child0.ru_stime)
         m, i = omap.counts()
         print(f"map {args.speeds} x {args.torques} on {args.workers} processes: wall "
-              f"{wall:.1f} s ({wall / omap.motion.size * 1e3:.0f} ms per cell)")
+              f"{wall:.1f} s ({wall / omap.motion.size * 1e3:.0f} ms per cell), worker CPU "
+              f"{cpu:.1f} s; load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
         print(f"baseline serial row: {per_cell * 1e3:.0f} ms per cell -> serial estimate "
               f"{per_cell * omap.motion.size:.1f} s; speed-up {per_cell * omap.motion.size / wall:.2f}")
         print("motion:", m, "\nimpacts:", i)
