@@ -152,3 +152,39 @@ def test_torque_continuation_of_the_linear_planetary_set_follows_the_static_comp
         np.testing.assert_allclose(d, ref, rtol=1e-8)
         np.testing.assert_allclose(np.abs(branch.multipliers[j]), np.abs(branch.multipliers[0]),
                                    rtol=1e-7)
+
+
+@pytest.mark.slow
+def test_period_doubling_bubble_of_the_planetary_set_is_followed_and_closed():
+    """Original system of the reference case near Ω = 0.35: the period-1 branch doubles twice
+    (a period-2 bubble); the switched period-2 branch must rejoin the period-1 branch at the
+    second doubling (switched once, not twice), and inside the bubble it must be the motion a
+    brute-force run-up settles on (reference: steady runs, 400 transient periods each)."""
+    from planetherm.dynamics import PlanetarySweep, steady_response
+    from planetherm.dynamics.map_cli import case_parameters
+
+    params, _ = case_parameters(None)
+    factory = PlanetarySweep(params, "omega")
+    start = steady_response(factory(0.33), n_transient=300, n_record=2, lyapunov=None)
+    branch = continue_orbits(factory, 0.33, start.strobe[-1], stop=(0.33, 0.38), rtol=1e-9,
+                             atol=1e-11, newton_tol=1e-8)
+    pds = sorted(s.value for s in branch.special if s.kind == "period-doubling")
+    assert len(pds) == 2 and len(branch.children) == 1
+    bubble = branch.children[0]
+    assert bubble.period_multiple == 2 and bubble.stop_reason.startswith("rejoined")
+    assert abs(bubble.values[0] - pds[0]) < 2e-3 and abs(bubble.values[-1] - pds[1]) < 2e-3
+    # brute force as a rig run-up: state carried from Ω = 0.33 (where the continuation started)
+    grid = np.array([0.33, 0.335, 0.34, 0.345, 0.35])
+    brute = bifurcation(factory, grid, executor="serial", chunks=1, n_transient=400,
+                        n_record=64, lyapunov=None)
+    assert list(brute.period[grid < pds[0]]) == [1, 1, 1] and brute.period[-1] == 2
+    om = 0.35
+    j = int(np.argmin(np.abs(bubble.values - om)))
+    orbit = periodic_orbit(factory(om), bubble.states[j], period_multiple=2, tol=1e-8,
+                           rtol=1e-9, atol=1e-11)
+    assert orbit.converged and orbit.stable
+    y1, _, _ = monodromy(factory(om), orbit.state, 1, rtol=1e-9, atol=1e-11)
+    pair = np.array([orbit.state, y1])
+    last = brute.strobe[-1, -2:]
+    d = min(np.max(np.abs(last - pair)), np.max(np.abs(last - pair[::-1])))
+    assert d < 1e-5 * np.max(np.abs(pair))
