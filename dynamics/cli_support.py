@@ -33,8 +33,10 @@ def run_dynamics(output_dir, *, case=None, params=None, sweep="omega", start=0.5
                  workers=None, scheduler=None, checkpoint=True, figures=True, panel_at=None,
                  component=0):
     """Run a bifurcation sweep and write ``bifurcation_<dir>.npz/.json``, ``bifurcation.png``
-    and a response panel ``response.png`` (at ``panel_at``, default mid-range). Returns the
-    result(s) list."""
+    and a response panel ``response.png`` (at ``panel_at``, default mid-range). With ``both``
+    the up and down sweeps (:func:`~planetherm.dynamics.updown.up_down_sweep`) also give
+    ``updown_hysteresis.json`` and ``updown.png`` and print the hysteresis intervals. Returns
+    the result(s) list."""
     from .response import steady_response
     from .sweep import PlanetarySweep, bifurcation
 
@@ -46,12 +48,26 @@ def run_dynamics(output_dir, *, case=None, params=None, sweep="omega", start=0.5
     os.makedirs(output_dir, exist_ok=True)
     executor = "dask" if scheduler else "process"
     results = []
-    for d in (["up", "down"] if both else [direction]):
-        res = bifurcation(factory, values, direction=d, executor=executor, workers=workers,
-                          scheduler=scheduler, n_transient=n_transient, n_record=n_record,
-                          checkpoint_dir=os.path.join(output_dir, "checkpoints") if checkpoint
-                          else None)
-        res.save(output_dir, stem=f"bifurcation_{d}")
+    ckdir = os.path.join(output_dir, "checkpoints") if checkpoint else None
+    updown = None
+    if both:
+        # each direction one chain with the state carried (chunks would break the
+        # continuation that reveals hysteresis); the two directions run in parallel
+        from .updown import up_down_sweep
+
+        updown = up_down_sweep(factory, values, executor=executor, scheduler=scheduler,
+                               checkpoint_dir=ckdir, n_transient=n_transient,
+                               n_record=n_record)
+        for res in (updown.up, updown.down):
+            res.save(output_dir, stem=f"bifurcation_{res.direction}")
+            results.append(res)
+        updown.save(output_dir, stem="updown")
+        print(updown.table())
+    else:
+        res = bifurcation(factory, values, direction=direction, executor=executor,
+                          workers=workers, scheduler=scheduler, n_transient=n_transient,
+                          n_record=n_record, checkpoint_dir=ckdir)
+        res.save(output_dir, stem=f"bifurcation_{direction}")
         results.append(res)
     summary = {"sweep": sweep, "from": start, "to": stop, "points": points,
                "natural_frequency_rad_per_s": params.natural_frequency_rad_per_s,
@@ -65,6 +81,10 @@ def run_dynamics(output_dir, *, case=None, params=None, sweep="omega", start=0.5
 
         plot_bifurcation(results[0], component=component, results=results[1:],
                          path=os.path.join(output_dir, "bifurcation.png"))
+        if updown is not None:
+            from .branch_plots import plot_up_down
+
+            plot_up_down(updown, component=component, path=os.path.join(output_dir, "updown.png"))
         v = 0.5 * (start + stop) if panel_at is None else panel_at
         system = factory(v)
         resp = steady_response(system, n_transient=n_transient, n_record=n_record, n_dense=64)

@@ -13,7 +13,8 @@ def test_run_dynamics_writes_data_and_figures(tmp_path):
                        n_transient=40, n_record=16, workers=1, both=True)
     assert len(res) == 2
     for f in ("bifurcation_up.npz", "bifurcation_up.json", "bifurcation_down.npz",
-              "bifurcation.png", "response.png", "summary.json"):
+              "bifurcation.png", "response.png", "summary.json", "updown.png",
+              "updown_hysteresis.json"):
         assert os.path.getsize(out / f) > 0, f
 
 
