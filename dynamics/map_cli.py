@@ -77,15 +77,22 @@ def run_map(output_dir, *, case=None, speeds_rpm=(1000.0, 20000.0, 20),
 
 
 def add_map_arguments(parser):
-    """Add the ``map`` sub-command options to an argparse parser."""
+    """Add the ``map`` sub-command options to an argparse parser (bad numbers are refused by
+    argparse, before any work)."""
+    from planetherm.cli_args import int_in, output_folder
+
     parser.add_argument("case", nargs="?", default=None, help="case file (TOML); default: reference case")
     parser.add_argument("--speeds", default="1000:20000:20", help="sun speeds A:B:N (rpm)")
     parser.add_argument("--torques", default="100:360:14", help="sun torques A:B:N (N·m)")
-    parser.add_argument("--transient", type=int, default=300, help="transient mesh periods per cell")
-    parser.add_argument("--record", type=int, default=100, help="recorded mesh periods per cell")
-    parser.add_argument("--workers", type=int, default=None, help="local worker processes")
+    parser.add_argument("--transient", type=int_in(0, 10**7), default=300,
+                        help="transient mesh periods per cell")
+    parser.add_argument("--record", type=int_in(1, 10**7), default=100,
+                        help="recorded mesh periods per cell")
+    parser.add_argument("--workers", type=int_in(1, 1024), default=None,
+                        help="local worker processes (default: CPU count)")
     parser.add_argument("--scheduler", default=None, help="Dask scheduler address")
-    parser.add_argument("-o", "--output", default="planetherm-map", help="output folder")
+    parser.add_argument("-o", "--output", default="planetherm-map", type=output_folder,
+                        help="output folder")
     return parser
 
 

@@ -21,6 +21,7 @@ import json
 import math
 import os
 import time
+from contextlib import nullcontext
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,6 +29,8 @@ import numpy as np
 from .analysis import IMPACT_STATES
 from .parameters import PlanetaryParameters, with_parameter
 from .response import ForcedSystem, planetary_system
+from planetherm.workers import folder_lock, process_pool
+
 from .sweep import SweepSettings, _atomic_write_json, _atomic_write_npz, _run_chunk
 
 __all__ = ["MOTION_TYPES", "PlanetaryOperatingFactory", "OperatingMap", "operating_map",
@@ -150,9 +153,10 @@ def _fingerprint(factory, speeds, torques, settings):
     return hashlib.sha256(txt.encode()).hexdigest()
 
 
-def _row_task(factory, speeds, iq, torque, settings, ckdir, max_new):
+def _row_task(factory, speeds, iq, torque, settings, ckdir, max_new, fingerprint):
+    # checkpoints verified against the map's fingerprint (a stale or damaged cell is recomputed)
     pts = _run_chunk(_Row(factory, float(torque)), speeds, list(range(len(speeds))),
-                     f"q{iq:04d}", settings, ckdir, max_new)
+                     f"q{iq:04d}", settings, ckdir, max_new, fingerprint)
     out = []
     for scal, arrays in pts:  # keep only what the map needs (Poincaré points stay on disk)
         out.append((int(scal["index"]), motion_type(scal["kind"], scal["period"],
@@ -160,6 +164,50 @@ def _row_task(factory, speeds, iq, torque, settings, ckdir, max_new):
                     int(scal["period"]), float(scal["lle_per_period"]),
                     np.asarray(arrays["impact_code"], int), bool(scal.get("_new", False))))
     return iq, out
+
+
+def _execute(tasks, executor, workers, scheduler, ckdir, total, progress):
+    """Run the torque rows serially, on local processes or on a Dask cluster."""
+    from planetherm.errors import InputError
+
+    def report():
+        if progress is not None and ckdir:
+            progress(sum(1 for n in os.listdir(ckdir) if n.startswith("q")
+                         and n.endswith(".json")), total)
+
+    if executor == "serial":
+        results = []
+        for t in tasks:
+            results.append(_row_task(*t))
+            report()
+        return results
+    if executor == "process":
+        from concurrent.futures import wait
+
+        with process_pool(min(workers or os.cpu_count() or 1, len(tasks))) as pool:
+            futs = [pool.submit(_row_task, *t) for t in tasks]
+            pending = set(futs)
+            while pending:
+                _, pending = wait(pending, timeout=1.0)
+                report()
+            return [f.result() for f in futs]
+    if executor == "dask":
+        from dask.distributed import Client, wait as dask_wait
+
+        client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
+        try:
+            futs = [client.submit(_row_task, *t, pure=False) for t in tasks]
+            while not all(f.done() for f in futs):
+                try:
+                    dask_wait(futs, timeout=1.0)
+                except Exception:  # distributed raises its TimeoutError while waiting
+                    pass
+                report()
+            return client.gather(futs)
+        finally:
+            if not isinstance(scheduler, Client):
+                client.close()
+    raise InputError("executor", executor, "'process', 'dask' or 'serial'")
 
 
 def operating_map(factory, speeds_rad_per_s, torques_n_m, *, executor="process", workers=None,
@@ -193,63 +241,27 @@ def operating_map(factory, speeds_rad_per_s, torques_n_m, *, executor="process",
     for name, v in (("speeds_rad_per_s", speeds), ("torques_n_m", torques)):
         if v.size == 0 or not np.all(np.isfinite(v)) or np.any(v <= 0):
             raise InputError(name, v.tolist()[:5], "a non-empty grid of positive values")
-    if checkpoint_dir:
-        os.makedirs(checkpoint_dir, exist_ok=True)
-        fp = _fingerprint(factory, speeds, torques, settings)
-        man = os.path.join(checkpoint_dir, "map.json")
-        if os.path.exists(man):
-            with open(man) as fh:
-                if json.load(fh).get("fingerprint") != fp:
-                    raise InputError("checkpoint_dir", checkpoint_dir,
-                                     "a folder of the same map (or an empty one)",
-                                     "it holds checkpoints of a different map")
-        else:
-            _atomic_write_json(man, {"fingerprint": fp, "speeds_rad_per_s": speeds.tolist(),
-                                     "torques_n_m": torques.tolist()})
-    tasks = [(factory, speeds, iq, q, settings, checkpoint_dir, max_new_points)
-             for iq, q in enumerate(torques)]
-    total = speeds.size * torques.size
-
-    def report():
-        if progress is not None and checkpoint_dir:
-            done = sum(1 for n in os.listdir(checkpoint_dir)
-                       if n.startswith("q") and n.endswith(".json"))
-            progress(done, total)
-
-    if executor == "serial":
-        results = []
-        for t in tasks:
-            results.append(_row_task(*t))
-            report()
-    elif executor == "process":
-        from concurrent.futures import ProcessPoolExecutor, wait
-
-        with ProcessPoolExecutor(max_workers=min(workers or os.cpu_count() or 1,
-                                                 len(tasks))) as pool:
-            pending = {pool.submit(_row_task, *t) for t in tasks}
-            futs = list(pending)
-            while pending:
-                _, pending = wait(pending, timeout=1.0)
-                report()
-            results = [f.result() for f in futs]
-    elif executor == "dask":
-        from dask.distributed import Client, wait as dask_wait
-
-        client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
-        try:
-            futs = [client.submit(_row_task, *t, pure=False) for t in tasks]
-            while not all(f.done() for f in futs):
-                try:
-                    dask_wait(futs, timeout=1.0)
-                except Exception:  # distributed raises its TimeoutError while waiting
-                    pass
-                report()
-            results = client.gather(futs)
-        finally:
-            if not isinstance(scheduler, Client):
-                client.close()
-    else:
+    if executor not in ("process", "dask", "serial"):
         raise InputError("executor", executor, "'process', 'dask' or 'serial'")
+    fp = _fingerprint(factory, speeds, torques, settings)
+    lock = folder_lock(checkpoint_dir, "checkpoint_dir") if checkpoint_dir else nullcontext()
+    with lock:
+        if checkpoint_dir:
+            man = os.path.join(checkpoint_dir, "map.json")
+            if os.path.exists(man):
+                with open(man) as fh:
+                    if json.load(fh).get("fingerprint") != fp:
+                        raise InputError("checkpoint_dir", checkpoint_dir,
+                                         "a folder of the same map (or an empty one)",
+                                         "it holds checkpoints of a different map")
+            else:
+                _atomic_write_json(man, {"fingerprint": fp,
+                                         "speeds_rad_per_s": speeds.tolist(),
+                                         "torques_n_m": torques.tolist()})
+        tasks = [(factory, speeds, iq, q, settings, checkpoint_dir, max_new_points, fp)
+                 for iq, q in enumerate(torques)]
+        results = _execute(tasks, executor, workers, scheduler, checkpoint_dir,
+                           speeds.size * torques.size, progress)
     Q, S = torques.size, speeds.size
     motion = np.full((Q, S), -1, int)
     period = np.zeros((Q, S), int)

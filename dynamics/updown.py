@@ -144,18 +144,20 @@ def up_down_sweep(factory, values, *, tol=1e-3, tol_irregular=0.1, executor="pro
     tol : Hausdorff distance (scaled) above which two periodic motions differ.
     executor : "process" (the two sweeps in two local processes), "dask" (two tasks on
         ``scheduler``) or "serial".
-    checkpoint_dir : resumable checkpoints of both sweeps (one folder).
+    checkpoint_dir : resumable checkpoints of both sweeps (sub-folders ``up`` and ``down``).
     settings : :class:`~planetherm.dynamics.sweep.SweepSettings` fields (n_transient, n_record,
         lyapunov, ...).
     """
     values = np.asarray(values, float)
-    args = [(factory, values, d, checkpoint_dir, settings) for d in ("up", "down")]
+    # one folder per direction: each sweep holds its folder's lock while the other runs
+    args = [(factory, values, d, os.path.join(checkpoint_dir, d) if checkpoint_dir else None,
+             settings) for d in ("up", "down")]
     if executor == "serial":
         up, down = (_one(*a) for a in args)
     elif executor == "process":
-        from concurrent.futures import ProcessPoolExecutor
+        from planetherm.workers import process_pool
 
-        with ProcessPoolExecutor(max_workers=2) as pool:
+        with process_pool(2) as pool:
             up, down = [f.result() for f in [pool.submit(_one, *a) for a in args]]
     elif executor == "dask":
         from dask.distributed import Client
