@@ -34,7 +34,8 @@ class RunProfile:
 
     Dynamics: ``omega_points`` Ω values per bifurcation diagram over the case's Ω range,
     ``torque_points`` torque values, ``n_transient``/``n_record`` mesh periods
-    discarded/recorded per point.
+    discarded/recorded per point; ``map_speeds`` × ``map_torques`` cells of the operating maps
+    over the case's speed and torque ranges (0: no maps).
     """
 
     name: str
@@ -45,6 +46,8 @@ class RunProfile:
     torque_points: int = 60
     n_transient: int = 400
     n_record: int = 128
+    map_speeds: int = 16
+    map_torques: int = 6
 
     def chain_settings(self) -> ChainSettings:
         return ChainSettings(size_factor=self.size_factor)
@@ -57,7 +60,7 @@ PROFILES = {
     "default": RunProfile("default", size_factor=0.177),
     "quick": RunProfile("quick", size_factor=3.0, speeds_rpm=(1000.0, 5000.0, 20000.0),
                         torques_n_m=(100.0, 230.0, 360.0), omega_points=10, torque_points=6,
-                        n_transient=40, n_record=24),
+                        n_transient=40, n_record=24, map_speeds=3, map_torques=2),
 }
 
 
@@ -111,6 +114,16 @@ def _run(case, outdir, prof, scheduler, workers, case_path, t_start) -> Path:
                              scheduler=scheduler, workers=workers)
     save_sweep(dyn.speed_sweep, outdir / "data" / "thermal_speed_dynamics.npz")
     save_sweep(dyn.rich_torque_sweep, outdir / "data" / "thermal_torque_rich.npz")
+    maps = {}
+    if prof.map_speeds and prof.map_torques:
+        from planetherm.case import rad_per_s_to_rpm
+        from planetherm.validation.operating_maps import run_operating_maps
+
+        s_lo, s_hi = (rad_per_s_to_rpm(f(speed_sweep.x)) for f in (np.min, np.max))
+        maps = run_operating_maps(case, dyn.base, np.linspace(s_lo, s_hi, prof.map_speeds),
+                                  np.linspace(float(np.min(torque_sweep.x)), float(np.max(torque_sweep.x)),
+                                              prof.map_torques), thermal_points, outdir, cache, prof,
+                                  scheduler=scheduler, workers=workers)
     from planetherm.validation.sensitivity import reference_point_sensitivity
 
     # differences between variants at one mesh: a coarser mesh than the run's is enough (size factor >= 2)
@@ -118,7 +131,7 @@ def _run(case, outdir, prof, scheduler, workers, case_path, t_start) -> Path:
     sens = reference_point_sensitivity(case, sens_settings, cache, lambda c, ops: run_thermal_points(
         c, sens_settings, cache, ops, workers=workers, scheduler=scheduler, desc="sensitivity (FE)"))
     elapsed = time.perf_counter() - t_start
-    report = write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir, elapsed, sensitivity=sens)
+    report = write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir, elapsed, sensitivity=sens, maps=maps)
     (outdir / "data" / "run.json").write_text(json.dumps(
         {"profile": asdict(prof), "elapsed_s": elapsed, "report": report.name}, indent=2))
     return report

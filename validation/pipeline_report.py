@@ -255,6 +255,29 @@ def _figures(case, speed_sweep, torque_sweep, dyn, figdir) -> dict:
     return f
 
 
+def _maps_section(rep, maps, outdir: Path) -> None:
+    from planetherm.dynamics.operating_map import MOTION_TYPES
+    from planetherm.validation.operating_maps import THERMAL_GRID_SPEEDS_RPM
+
+    rep.section("Operating maps (speed × torque)")
+    any_map = next(iter(maps.values()))
+    rep.text(f"{len(any_map.speeds_rad_per_s)} sun speeds × {len(any_map.torques_n_m)} torques per system; each torque "
+             "row is a run-up in speed with the state carried. Motion type by the stroboscopic period and the LLE "
+             "(chaos: LLE per period > 0.01), impact state of the worst mesh. The thermal readings' data are the chain's "
+             f"on a grid of sun speeds ({', '.join(f'{v:g}' for v in THERMAL_GRID_SPEEDS_RPM)} rpm within the case's "
+             "range) × three torques, interpolated linearly. The lines are the study's two operating conditions.")
+    rows = []
+    for name, m in maps.items():
+        mc, ic = m.counts()
+        rows.append([name] + [mc[k] for k in MOTION_TYPES[:4]] + [ic[k] for k in ic])
+        title = "original system" if name == "original" else READING_TITLES[name]
+        png = outdir / "figures" / f"operating_map_{name}.png"
+        rep.figure(png, f"Operating map — {title}.", svg_path=png.with_suffix(".svg"))
+    _, ic0 = any_map.counts()
+    rep.table(["system"] + list(MOTION_TYPES[:4]) + [f"{k} (cells)" for k in ic0], rows,
+              caption="Cells of each motion type and impact state")
+
+
 def _sensitivity_section(rep, sens, outdir: Path) -> None:
     import json
 
@@ -330,7 +353,7 @@ def _mesh_rows(case, prof, outdir):
 
 
 def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elapsed_s: float,
-                 sensitivity=None) -> Path:
+                 sensitivity=None, maps=None) -> Path:
     """Figures, claims, data summary and ``report.html`` in ``outdir``; ``sensitivity`` a
     :class:`~planetherm.validation.sensitivity.ReferenceSensitivity` (and ``outdir``/sensitivity.json
     of ``planetherm sensitivity``, if there) adds the sensitivity section."""
@@ -475,6 +498,8 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
              "ring model, not the study's own numbers.")
     for rd in READINGS:
         rep.claims(by_reading[rd], caption=f"Claims under the {READING_TITLES[rd]} reading")
+    if maps:
+        _maps_section(rep, maps, Path(outdir))
     if sensitivity is not None:
         _sensitivity_section(rep, sensitivity, Path(outdir))
     rep.section("Provenance")

@@ -206,3 +206,24 @@ def test_restricted_thermal_diagram_gives_inconclusive_not_holds():
     by_id = {r.id: r for r in dynamics_claims(dyn, "physical")}
     for cid in ("N1", "N2", "N3", "N4"):
         assert by_id[cid].verdict == "inconclusive", cid
+
+
+def test_thermal_map_cells_are_the_readings_systems_at_their_operating_point(limit):
+    # a map cell (speed, torque) of a reading = the reading's torque-sweep system at that speed's Ω,
+    # with every table interpolated in speed first (hand-built two-speed grid, one torque row per
+    # torque); outside the grid's speeds the cell raises (no clamping)
+    from planetherm.validation.operating_maps import ThermalMapFactory
+
+    case, mats, dt, base, _ = limit
+    w1, w2 = rpm_to_rad_per_s(4000.0), rpm_to_rad_per_s(8000.0)
+    pts = _two_point_sweep(_analytic_point(case, mats, 0.0))
+    tables = thermal_tables(ThermalSweep("speed", np.array([w1, w2]), tuple(pts)))
+    fac = ThermalMapFactory(base, (w1, w2), (100.0, 300.0), ((100.0, tables), (300.0, tables)), "physical")
+    w = 0.75 * w1 + 0.25 * w2
+    p = fac(w, 200.0).params
+    assert p.omega == pytest.approx(base.omega_from_sun_speed(w), rel=1e-12)
+    assert p.sun_torque_n_m == 200.0
+    assert p.sun_planet.half_backlash_m == pytest.approx(42.5e-6, rel=1e-12)
+    assert p.sun_planet.transmission_error_cos_m[0] == pytest.approx(case.dynamics.transmission_error_m - 1.5e-7, rel=1e-12)
+    with pytest.raises(InputError):
+        fac(rpm_to_rad_per_s(9000.0), 200.0)

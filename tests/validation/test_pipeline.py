@@ -75,8 +75,10 @@ def test_rerun_resumes_from_cache(quick_run):
     # 3 speeds + 3 torques (the 5000 rpm / 100 N·m point shared by both conditions), 5 speeds that
     # extend the thermal data to Ω_max = 2 (20000 rpm · 1.3^k up to 60920 rpm), 3 torques at the rich
     # Ω, 8 variants of the sensitivity tornado at the reference point, and the case point on the two
-    # coarser meshes of the report's mesh-resolution (GCI) row
-    assert stamp == again and len(stamp) == 5 + 5 + 3 + 8 + 2
+    # coarser meshes of the report's mesh-resolution (GCI) row, and the operating maps' thermal grid
+    # of 5 speeds (1000, 3000, 7500, 12500, 20000 rpm) × 3 torques less the 2 points at 100 N·m
+    # the speed sweep already has
+    assert stamp == again and len(stamp) == 5 + 5 + 3 + 8 + 2 + 13
     assert json.loads((quick_run / "data" / "run.json").read_text())["profile"]["name"] == "quick"
 
 
