@@ -1,5 +1,6 @@
-"""planetherm.fem -- plane finite-element heat conduction and thermoelasticity
-on scikit-fem meshes with named boundaries.
+"""planetherm.fem -- plane and 3D finite-element heat conduction and thermoelasticity
+on scikit-fem meshes with named boundaries (triangles, or tetrahedra such as the
+extruded gears of :mod:`planetherm.geometry.mesh3d`).
 
 The package knows nothing of gears: it takes an ``skfem`` triangular mesh
 (``mesh.boundaries``: name -> facet indices), coefficients and boundary data.
@@ -21,6 +22,7 @@ from .periodic import Periodicity
 from .sampling import Profile, line_points, profile_along, sample_along
 from .solvers import DIRECT_MAX_DOFS, SolverError, SolverReport, solve_linear
 from .thermoelastic import ThermoelasticSolution, solve_thermoelastic
+from .thermoelastic3d import RadialSupport, ThermoelasticSolution3D, solve_thermoelastic_3d
 
 
 def write_vtu(path, heat=None, elastic=None, **kwargs):
@@ -39,6 +41,7 @@ __all__ = [
     "solve_heat", "HeatSolution", "HeatBalance",
     "HeatFlux", "Convection", "FixedTemperature", "EndFaces", "FixedDisplacement",
     "solve_thermoelastic", "ThermoelasticSolution", "ElasticMaterial", "Periodicity",
+    "solve_thermoelastic_3d", "ThermoelasticSolution3D", "RadialSupport",
     "solve_linear", "SolverError", "SolverReport", "DIRECT_MAX_DOFS",
     "sample_along", "profile_along", "line_points", "Profile",
     "write_vtu", "write_xdmf",

@@ -150,22 +150,27 @@ class FixedDisplacement:
     ux, uy : float, callable or None
         Prescribed Cartesian components [m]; ``None`` leaves the component
         free (e.g. ``FixedDisplacement("symmetry_x", ux=0.0, uy=None)``).
-        Callables take the dof locations ``x`` (2, N).
+        Callables take the dof locations ``x`` (2, N), (3, N) on a 3D mesh.
+    uz : float, callable or None
+        Axial component [m], used on 3D meshes only (the default clamps all
+        three components: the "fixed support" mounting model).
     """
 
     boundary: str
     ux: Optional[Coefficient] = 0.0
     uy: Optional[Coefficient] = 0.0
+    uz: Optional[Coefficient] = 0.0
 
     def __post_init__(self):
-        for name in ("ux", "uy"):
+        for name in ("ux", "uy", "uz"):
             value = getattr(self, name)
             if value is not None:
                 _check_coefficient("FixedDisplacement", name, value)
         if self.ux is None and self.uy is None:
-            raise ValueError(
-                f"FixedDisplacement({self.boundary!r}): ux and uy are both None; "
-                "fix at least one component")
+            if self.uz is None:
+                raise ValueError(
+                    f"FixedDisplacement({self.boundary!r}): ux, uy and uz are all None; "
+                    "fix at least one component")
 
 
 def boundary_facets(mesh, name: str) -> np.ndarray:

@@ -7,7 +7,7 @@ __all__ = ["at_points", "at_quadrature"]
 
 
 def at_points(coefficient, x: np.ndarray, name: str = "coefficient") -> np.ndarray:
-    """Evaluate ``coefficient`` (number or callable of ``x`` (2, N)) at ``x``.
+    """Evaluate ``coefficient`` (number or callable of ``x`` (dim, N)) at ``x``.
 
     Returns an array of shape ``(N,)``.
     """
@@ -20,7 +20,7 @@ def at_points(coefficient, x: np.ndarray, name: str = "coefficient") -> np.ndarr
         if value.shape != (n,):
             raise ValueError(
                 f"{name}: callable returned shape {value.shape}, expected ({n},) "
-                "for x of shape (2, N)")
+                "for x of shape (dim, N)")
     else:
         value = np.full(n, float(coefficient))
     if not np.all(np.isfinite(value)):
@@ -33,6 +33,6 @@ def at_quadrature(coefficient, basis, name: str = "coefficient") -> np.ndarray:
 
     Returns an array of shape ``(nelems, nqp)`` accepted by ``skfem.asm``.
     """
-    x = np.asarray(basis.global_coordinates())  # (2, nelems, nqp)
+    x = np.asarray(basis.global_coordinates())  # (dim, nelems, nqp)
     shape = x.shape[1:]
-    return at_points(coefficient, x.reshape(2, -1), name).reshape(shape)
+    return at_points(coefficient, x.reshape(x.shape[0], -1), name).reshape(shape)

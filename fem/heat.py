@@ -21,24 +21,26 @@ from functools import cached_property
 from typing import Dict, Optional, Sequence
 
 import numpy as np
-from skfem import ElementTriP1, ElementTriP2, FacetBasis, MeshTri1, asm
+from skfem import (ElementTetP1, ElementTetP2, ElementTriP1, ElementTriP2, FacetBasis, MeshTet1,
+                   MeshTri1, asm)
 
 from . import assembly, forms
 from .boundary import Convection, EndFaces, FixedTemperature, HeatFlux, boundary_facets
 from .coefficients import at_points, at_quadrature
 from .periodic import PeriodicConstraint, PeriodicField, Periodicity
-from .points import FEField, PointLocator
+from .points import FEField
+from .points3d import locator_for
 from .solvers import SolverError, SolverReport, release_cache, solve_linear
 
 __all__ = ["solve_heat", "HeatSolution", "HeatBalance", "lagrange_element"]
 
 
-def lagrange_element(order: int):
-    """ElementTriP1 or ElementTriP2 for ``order`` 1 or 2."""
-    if order == 1:
-        return ElementTriP1()
-    if order == 2:
-        return ElementTriP2()
+def lagrange_element(order: int, dim: int = 2):
+    """Lagrange P1 or P2 element for ``order`` 1 or 2 on triangles (``dim`` 2) or tetrahedra (3)."""
+    if order in (1, 2):
+        if dim == 3:
+            return ElementTetP1() if order == 1 else ElementTetP2()
+        return ElementTriP1() if order == 1 else ElementTriP2()
     raise ValueError(f"order = {order!r} not supported; allowed: 1 (P1), 2 (P2)")
 
 
@@ -65,16 +67,26 @@ def _asm_exchange(basis, h):
     return asm(forms.exchange, basis, h=h)
 
 
-def _check_mesh(mesh):
-    if not isinstance(mesh, MeshTri1):
-        raise TypeError(
-            f"mesh must be a 2D triangular skfem mesh (MeshTri/MeshTri2); got "
-            f"{type(mesh).__name__}")
+def _check_mesh(mesh, allow_3d: bool = False):
+    if isinstance(mesh, MeshTri1) or (allow_3d and type(mesh) is MeshTet1):
+        return
+    raise TypeError(
+        f"mesh must be a triangular skfem mesh (MeshTri/MeshTri2){' or an affine MeshTet' * allow_3d}; "
+        f"got {type(mesh).__name__}")
+
+
+def _end_face_convection(mesh, end_faces):
+    """3D: the end faces are real boundaries ``end_face_0``/``end_face_1`` with convection."""
+    if not isinstance(end_faces, EndFaces):
+        raise TypeError(f"end_faces must be an EndFaces; got {end_faces!r}")
+    return [Convection(name, end_faces.h, end_faces.t_inf) for name in ("end_face_0", "end_face_1")]
 
 
 @dataclass(frozen=True)
 class HeatBalance:
-    """Global heat balance of a plane solution, per metre of face width [W/m].
+    """Global heat balance of a plane solution, per metre of face width [W/m]
+    (of a 3D solution in W; its ``end_face_sink`` is then 0 and the end faces
+    appear in ``convected_out``).
 
     All boundary and volume integrals use the quadrature of the assembly, so
     the balance closes to the linear-solver residual (conduction contributes
@@ -90,6 +102,7 @@ class HeatBalance:
     fixed_temperature_out: Dict[str, float]
     end_face_sink: float
     source: float
+    unit: str = "W/m"  # "W" for a 3D solution
 
     @property
     def heat_in(self) -> float:
@@ -117,14 +130,15 @@ class HeatBalance:
         return abs(self.imbalance) / scale if scale > 0 else 0.0
 
     def summary(self) -> str:
-        lines = [f"heat in  {self.heat_in:.6g} W/m", f"heat out {self.heat_out:.6g} W/m"]
+        u = self.unit
+        lines = [f"heat in  {self.heat_in:.6g} {u}", f"heat out {self.heat_out:.6g} {u}"]
         for name, v in self.flux_in.items():
-            lines.append(f"  flux in      {name:>16s}: {v:.6g} W/m")
+            lines.append(f"  flux in      {name:>16s}: {v:.6g} {u}")
         for name, v in self.convected_out.items():
-            lines.append(f"  convected    {name:>16s}: {v:.6g} W/m")
+            lines.append(f"  convected    {name:>16s}: {v:.6g} {u}")
         for name, v in self.fixed_temperature_out.items():
-            lines.append(f"  fixed T out  {name:>16s}: {v:.6g} W/m")
-        lines.append(f"  end faces: {self.end_face_sink:.6g} W/m, source: {self.source:.6g} W/m")
+            lines.append(f"  fixed T out  {name:>16s}: {v:.6g} {u}")
+        lines.append(f"  end faces: {self.end_face_sink:.6g} {u}, source: {self.source:.6g} {u}")
         lines.append(f"relative imbalance {self.relative_imbalance:.2e}")
         return "\n".join(lines)
 
@@ -162,23 +176,23 @@ class HeatSolution:
 
     @cached_property
     def field(self) -> FEField:
-        f = FEField(self.basis, self.dofs, PointLocator(self.mesh, self.basis.mapping))
+        f = FEField(self.basis, self.dofs, locator_for(self.mesh, self.basis.mapping))
         if self.periodicity is not None:
             return PeriodicField(f, self.periodicity, False, self.mesh)
         return f
 
     def temperature(self, points, outside: str = "nearest") -> np.ndarray:
-        """T [K] at ``points`` (2, N) [m]; see :meth:`PointLocator.locate`."""
+        """T [K] at ``points`` (2, N) [m] ((3, N) on a 3D mesh); see :meth:`PointLocator.locate`."""
         return self.field.values(points, outside=outside)
 
     __call__ = temperature
 
     def temperature_gradient(self, points, outside: str = "nearest") -> np.ndarray:
-        """grad T [K/m] at ``points``, shape (2, N)."""
+        """grad T [K/m] at ``points``, shape (dim, N)."""
         return self.field.gradients(points, outside=outside)
 
     def heat_flux_density(self, points, outside: str = "nearest") -> np.ndarray:
-        """Fourier heat flux ``-k grad T`` [W/m^2], shape (2, N)."""
+        """Fourier heat flux ``-k grad T`` [W/m^2], shape (dim, N)."""
         value, gradient = self.field.values_and_gradients(points, outside=outside)
         k = _conductivity_values(self.conductivity, value)
         return -k * gradient
@@ -236,14 +250,18 @@ def solve_heat(mesh, conductivity, bcs: Sequence, end_faces: Optional[EndFaces] 
                initial_temperature_k: Optional[float] = None,
                intorder: Optional[int] = None, rtol: float = 1e-10,
                periodicity: Optional[Periodicity] = None) -> HeatSolution:
-    """Solve steady plane heat conduction on a named-boundary triangular mesh.
+    """Solve steady heat conduction on a named-boundary triangular (plane) or tetrahedral mesh.
 
     Equations: module docstring; end-face sink 2 h_f (T - T_f)/b after
-    model.md §4 (fin approximation of the two convecting end faces).
+    model.md §4 (fin approximation of the two convecting end faces).  On a
+    3D mesh (:func:`planetherm.geometry.mesh3d.extrude`) the same equations
+    hold without the sink term: the end faces are real boundaries and
+    ``end_faces`` becomes the convection ``h (T - t_inf)`` on ``end_face_0``
+    and ``end_face_1`` (``face_width_m`` unused); the balance is then in W.
 
     Parameters
     ----------
-    mesh : skfem.MeshTri or MeshTri2
+    mesh : skfem.MeshTri, MeshTri2 or MeshTet (affine)
         Coordinates in metres, with ``mesh.boundaries`` naming facet sets.
     conductivity : float, callable or material
         k [W/(m K)] > 0; a callable ``k(T)`` of temperature [K] (arrays in,
@@ -282,9 +300,11 @@ def solve_heat(mesh, conductivity, bcs: Sequence, end_faces: Optional[EndFaces] 
     -------
     HeatSolution
     """
-    _check_mesh(mesh)
+    _check_mesh(mesh, allow_3d=True)
     spec = _conductivity_spec(conductivity)
-    elem = lagrange_element(order)
+    elem = lagrange_element(order, mesh.dim())
+    if mesh.dim() == 3 and end_faces is not None:
+        bcs, end_faces = list(bcs) + _end_face_convection(mesh, end_faces), None
     basis = assembly.cell_basis(mesh, elem, intorder)  # shared with later solves
     n = basis.N
     bcs = list(bcs)
@@ -425,5 +445,6 @@ def solve_heat(mesh, conductivity, bcs: Sequence, end_faces: Optional[EndFaces] 
             mine = D[~counted[D]]
             counted[mine] = True
             fixed_out[name] = fixed_out.get(name, 0.0) - float(r[mine].sum())
-    balance = HeatBalance(flux_in, convected, fixed_out, sink_out, src)
+    balance = HeatBalance(flux_in, convected, fixed_out, sink_out, src,
+                          "W" if mesh.dim() == 3 else "W/m")
     return HeatSolution(mesh, basis, T, order, balance, iterations, report, spec, periodicity)

@@ -396,7 +396,15 @@ def solve_thermoelastic(mesh, temperature, material, fixed: Sequence = (),
     Returns
     -------
     ThermoelasticSolution
+        (:class:`~planetherm.fem.thermoelastic3d.ThermoelasticSolution3D` for a tetrahedral
+        mesh: solved by :func:`~planetherm.fem.thermoelastic3d.solve_thermoelastic_3d`, where
+        ``plane`` does not apply and ``fixed`` may also hold ``RadialSupport`` walls.)
     """
+    if getattr(mesh, "dim", lambda: 2)() == 3:
+        from .thermoelastic3d import solve_thermoelastic_3d
+        return solve_thermoelastic_3d(mesh, temperature, material, fixed, t_ref=t_ref, order=order,
+                                      body_force=body_force, solver=solver, rtol=rtol,
+                                      intorder=intorder)
     _check_mesh(mesh)
     if plane not in PLANES:
         raise ValueError(f"plane = {plane!r}; allowed: {PLANES}")
