@@ -2,7 +2,7 @@
 
 skfem assembles any form by evaluating it at every quadrature point for
 every pair of local basis functions (36 kernel calls for a vector P1
-element).  For affine P1 triangles the gradients are constant on each
+element).  For affine P1 triangles (and tetrahedra) the gradients are constant on each
 element, so the stiffness matrices reduce to
 
     K_e[i, j] = (sum_q k_q dx_q) grad phi_i . grad phi_j                   (conduction)
@@ -14,7 +14,8 @@ with the element-averaged coefficients, and the coefficient mass matrix
 basis values and weights are skfem's own (``basis.basis``, ``basis.dx``), so
 the matrices equal :func:`skfem.asm` of the corresponding forms to round-off
 (tests/fem/test_assembly.py).  :func:`supports` says when the fast path applies;
-the callers fall back to skfem otherwise (P2, curved MeshTri2).
+the callers fall back to skfem otherwise (P2, curved MeshTri2).  The same
+formulas hold in 3D (P1 on MeshTet1).
 """
 from __future__ import annotations
 
@@ -22,7 +23,7 @@ import weakref
 
 import numpy as np
 import scipy.sparse as sp
-from skfem import Basis, ElementTriP1, ElementVector, MeshTri1
+from skfem import Basis, ElementTetP1, ElementTriP1, ElementVector, MeshTet1, MeshTri1
 from skfem.quadrature import get_quadrature
 
 __all__ = ["supports", "conduction", "exchange", "elastic_stiffness", "cell_basis"]
@@ -70,14 +71,18 @@ def cell_basis(mesh, elem, intorder=None, quadrature=None):
     return b
 
 
+_P1 = {MeshTri1: ElementTriP1, MeshTet1: ElementTetP1}
+
+
 def supports(basis) -> bool:
-    """True for scalar or vector P1 on an affine (straight-sided) triangle mesh."""
-    if type(basis.mesh) is not MeshTri1:
+    """True for scalar or vector P1 on an affine triangle or tetrahedral mesh."""
+    p1 = _P1.get(type(basis.mesh))
+    if p1 is None:
         return False
     e = basis.elem
     if isinstance(e, ElementVector):
-        return type(e.elem) is ElementTriP1 and e.dim == 2
-    return type(e) is ElementTriP1
+        return type(e.elem) is p1 and e.dim == basis.mesh.dim()
+    return type(e) is p1
 
 
 def _coo(basis, Ke):
@@ -95,7 +100,7 @@ def _coo(basis, Ke):
 def conduction(basis, k) -> sp.csr_matrix:
     """``int k grad u . grad v`` for scalar P1; ``k`` at quadrature points (nelems, nqp)."""
     kbar = np.sum(np.broadcast_to(k, basis.dx.shape) * basis.dx, axis=1)  # (nelems,)
-    g = np.array([basis.basis[i][0].grad[:, :, 0] for i in range(basis.Nbfun)])  # (nb, 2, ne)
+    g = np.array([basis.basis[i][0].grad[:, :, 0] for i in range(basis.Nbfun)])  # (nb, dim, ne)
     Ke = np.einsum("ide,jde->ije", g, g)
     Ke *= kbar
     return _coo(basis, Ke)
@@ -113,10 +118,12 @@ def elastic_stiffness(basis, lam, mu) -> sp.csr_matrix:
     """``int lam tr eps(u) tr eps(v) + 2 mu eps(u):eps(v)`` for vector P1."""
     lbar = np.sum(np.broadcast_to(lam, basis.dx.shape) * basis.dx, axis=1)
     mbar = np.sum(np.broadcast_to(mu, basis.dx.shape) * basis.dx, axis=1)
-    G = np.array([basis.basis[i][0].grad[:, :, :, 0] for i in range(basis.Nbfun)])  # (nb,2,2,ne)
+    G = np.array([basis.basis[i][0].grad[:, :, :, 0] for i in range(basis.Nbfun)])  # (nb,d,d,ne)
     eps = 0.5 * (G + np.swapaxes(G, 1, 2))
-    tr = eps[:, 0, 0] + eps[:, 1, 1]  # (nb, ne)
-    Ke = np.einsum("iabe,jabe->ije", eps, eps)
+    tr = np.einsum("iaae->ie", eps)  # (nb, ne)
+    nb, d = eps.shape[0], eps.shape[1]
+    E = np.ascontiguousarray(np.moveaxis(eps.reshape(nb, d * d, -1), -1, 0))  # (ne, nb, d²)
+    Ke = np.moveaxis(np.matmul(E, np.swapaxes(E, 1, 2)), 0, -1)  # eps_i : eps_j, batched GEMM
     Ke *= 2.0 * mbar
     Ke += np.einsum("ie,je->ije", tr, tr) * lbar
     return _coo(basis, Ke)

@@ -2,10 +2,11 @@
 
 The only module of :mod:`planetherm.fem` that imports meshio (file I/O is
 kept out of the numerical core).  Fields are written at the mesh vertices:
-temperature ``T`` [K], displacement ``u`` [m] (3 components, z = 0) and the
-vertex-averaged stresses ``sigma_xx``, ``sigma_yy``, ``sigma_xy``,
-``sigma_zz``, ``von_mises`` [Pa] (see
-:meth:`ThermoelasticSolution.nodal_stress`).
+temperature ``T`` [K], displacement ``u`` [m] (3 components, z = 0 for a
+plane solution) and the vertex-averaged stresses ``sigma_xx``, ``sigma_yy``,
+``sigma_xy``, ``sigma_zz`` (3D: also ``sigma_yz``, ``sigma_xz``),
+``von_mises`` [Pa] (see :meth:`ThermoelasticSolution.nodal_stress`).
+Triangles for plane meshes, tetrahedra for 3D ones.
 """
 from __future__ import annotations
 
@@ -27,13 +28,14 @@ def to_meshio(heat=None, elastic=None, point_data=None):
             heat.mesh.p.shape != elastic.mesh.p.shape or not np.array_equal(heat.mesh.p, elastic.mesh.p)):
         raise ValueError("heat and elastic solutions live on different meshes")
     nv = mesh.nvertices  # MeshTri2 stores vertices first, then edge nodes
-    points = np.vstack([mesh.p[:, :nv], np.zeros((1, nv))]).T
+    dim = mesh.dim()
+    points = (mesh.p[:, :nv] if dim == 3 else np.vstack([mesh.p[:, :nv], np.zeros((1, nv))])).T
     data = {}
     if heat is not None:
         data["T"] = heat.nodal_temperature
     if elastic is not None:
         u = elastic.nodal_displacement
-        data["u"] = np.vstack([u, np.zeros((1, u.shape[1]))]).T
+        data["u"] = (u if dim == 3 else np.vstack([u, np.zeros((1, u.shape[1]))])).T
         for name, value in elastic.nodal_stress().items():
             data[name if name == "von_mises" else "sigma_" + name[1:]] = value
     for name, value in (point_data or {}).items():
@@ -42,7 +44,8 @@ def to_meshio(heat=None, elastic=None, point_data=None):
             raise ValueError(f"point_data[{name!r}] has {value.shape[0]} rows; "
                              f"expected {mesh.nvertices} (vertices)")
         data[name] = value
-    return meshio.Mesh(points, [("triangle", mesh.t.T.astype(np.int64))], point_data=data)
+    cell = "tetra" if dim == 3 else "triangle"
+    return meshio.Mesh(points, [(cell, mesh.t.T.astype(np.int64))], point_data=data)
 
 
 def write_vtu(path, heat=None, elastic=None, point_data=None) -> Path:

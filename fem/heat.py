@@ -32,6 +32,10 @@ from .points import FEField
 from .points3d import locator_for
 from .solvers import SolverError, SolverReport, release_cache, solve_linear
 
+#: "auto" solver threshold on tetrahedral meshes: SuperLU's fill-in grows much faster in 3D
+#: (a 3.6e4-unknown heat problem took 350 s direct against 3 s with AMG on 2 cores)
+DIRECT_MAX_DOFS_3D = 5000
+
 __all__ = ["solve_heat", "HeatSolution", "HeatBalance", "lagrange_element"]
 
 
@@ -388,6 +392,7 @@ def solve_heat(mesh, conductivity, bcs: Sequence, end_faces: Optional[EndFaces] 
     T = np.full(n, _initial_temperature(bcs, end_faces, initial_temperature_k))
     T[D_all] = x_fixed[D_all]
     iterations = 0
+    direct_max = DIRECT_MAX_DOFS_3D if mesh.dim() == 3 else None
     amg_cache = {}  # AMG hierarchy of the first Picard pass, reused as preconditioner
     try:
         while True:
@@ -400,12 +405,12 @@ def solve_heat(mesh, conductivity, bcs: Sequence, end_faces: Optional[EndFaces] 
             if con is None:
                 T_new, report = solve_linear(A, f_lin, D_all, x_fixed[D_all], solver=solver,
                                              rtol=rtol, x0=T if iterations > 1 else None,
-                                             amg_cache=amg_cache)
+                                             amg_cache=amg_cache, direct_max_dofs=direct_max)
             else:
                 T_r, report = solve_linear(con.reduce_matrix(A), f_solve, D_solve, x_solve,
                                            solver=solver, rtol=rtol,
                                            x0=T[con.kept] if iterations > 1 else None,
-                                           amg_cache=amg_cache)
+                                           amg_cache=amg_cache, direct_max_dofs=direct_max)
                 T_new = con.expand(T_r)
             change = float(np.max(np.abs(T_new - T)))
             T = T_new

@@ -43,7 +43,7 @@ from skfem.assembly import Dofs
 from . import assembly, forms
 from .boundary import FixedDisplacement, boundary_facets
 from .coefficients import at_points
-from .heat import HeatSolution, _check_mesh, interpolate_scalar, lagrange_element
+from .heat import DIRECT_MAX_DOFS_3D, HeatSolution, _check_mesh, interpolate_scalar, lagrange_element
 from .material import poisson_ratio, thermal_expansion, youngs_modulus
 from .points import FEField
 from .points3d import TetLocator
@@ -202,7 +202,8 @@ def solve_thermoelastic_3d(mesh, temperature, material, fixed: Sequence = (),
     nu = poisson_ratio(material)
     alpha = thermal_expansion(material, Tq)
     lam, mu, beta = lame_parameters(E, nu, alpha, "strain")  # the 3D coefficients
-    K = asm(forms.elastic_stiffness, basis, lam=lam, mu=mu)
+    K = (assembly.elastic_stiffness(basis, lam, mu) if assembly.supports(basis)
+         else asm(forms.elastic_stiffness, basis, lam=lam, mu=mu))
     f = asm(forms.thermal_load, basis, beta=beta, dT=Tq - t_ref)
     xq = np.asarray(basis.global_coordinates())
     if body_force is not None:
@@ -269,7 +270,7 @@ def solve_thermoelastic_3d(mesh, temperature, material, fixed: Sequence = (),
         D_all = np.union1d(D_all, pins)
 
     u, report = solve_linear(K, f, D_all, x_fixed[D_all], solver=solver, near_nullspace=R,
-                             block_size=3, rtol=rtol)
+                             block_size=3, rtol=rtol, direct_max_dofs=DIRECT_MAX_DOFS_3D)
     pin_rel = 0.0
     if pins.size:
         fnorm = np.linalg.norm(f)
