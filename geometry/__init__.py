@@ -16,6 +16,7 @@ __all__ = [
     "MeshPhasing", "carrier_radius_m", "mesh_phasing", "planet_angles_rad", "speed_ratio",
     "Check", "check_gearset", "geometry_checks", "GearOutline", "HalfTooth", "ToothOutline",
     "gear_outline", "half_tooth", "gear_mesh", "mesh_quality", "MeshQuality", "write_mesh", "read_mesh",
+    "gear_mesh_3d", "extrude",
 ]
 
 
@@ -25,6 +26,10 @@ def __getattr__(name):
         from . import mesh
 
         return getattr(mesh, name)
+    if name in ("gear_mesh_3d", "extrude"):
+        from . import mesh3d
+
+        return getattr(mesh3d, name)
     if name in ("write_mesh", "read_mesh"):
         from . import mesh_io
 
