@@ -104,7 +104,7 @@ def cmd_run(args) -> int:
 
     case = _case(args)
     out = run_pipeline(case, Path(args.output), quick=args.quick, scheduler=args.scheduler,
-                       workers=args.workers, case_path=args.case)
+                       workers=args.workers, case_path=args.case, model=args.model)
     print(f"report: {out}")
     return 0
 
@@ -134,7 +134,10 @@ def cmd_compare(args) -> int:
         from planetherm.validation.pipeline import PROFILES
 
         sf = PROFILES["default"].size_factor
-    print(f"report: {run_compare(case, Path(args.output), size_factor=sf, full=args.full)}")
+    out = run_compare(case, Path(args.output), size_factor=sf, full=args.full,
+                      size_factor_3d=args.size_factor_3d, layers=args.layers,
+                      ring_mounting=args.ring_mounting, with_3d=not args.no_3d)
+    print(f"report: {out}")
     return 0
 
 
@@ -164,6 +167,8 @@ def build_parser() -> argparse.ArgumentParser:
     sp = add("run", cmd_run, "full pipeline on both operating conditions; writes data, figures and an HTML report")
     sp.add_argument("-o", "--output", default="planetherm-run", type=output_folder, help="output folder")
     sp.add_argument("--quick", action="store_true", help="smoke-run profile: coarse meshes, few points")
+    sp.add_argument("--model", choices=("plane", "3d"), default="plane",
+                    help="FE model of the thermal chain: plane (2.5D) or 3D (meshes extruded over the face width)")
     sp.add_argument("--scheduler", default=None, help="Dask scheduler address (default: local processes)")
     sp.add_argument("--workers", type=int_in(1, 1024), default=None,
                     help="local worker processes (default: CPU count)")
@@ -206,6 +211,12 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--full", action="store_true",
                     help="also solve the whole gears and show that they agree with the sector models "
                          "(at the default size factor the whole ring has 1.2e6 nodes: minutes)")
+    sp.add_argument("--size-factor-3d", type=SIZE_FACTOR, default=None,
+                    help="plane mesh size factor of the plane-vs-3D comparison (default: max(size factor, 2))")
+    sp.add_argument("--layers", type=int_in(1, 1000), default=6, help="3D layers over the face width")
+    sp.add_argument("--ring-mounting", choices=("clamped", "radial"), default="clamped",
+                    help="ring outer wall in 3D: all components held (fixed support) or radial only")
+    sp.add_argument("--no-3d", action="store_true", help="skip the plane-vs-3D comparison")
     sp.add_argument("-o", "--output", default="planetherm-compare", type=output_folder)
     sp = add("meshstudy", cmd_meshstudy, "mesh-convergence study: observed order, Richardson, GCI")
     sp.add_argument("--size-factors", default="0.354,0.25,0.177",

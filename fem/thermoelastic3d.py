@@ -57,7 +57,7 @@ _TET_VERTICES = np.array([[0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0,
 
 @dataclass(frozen=True)
 class RadialSupport:
-    """Radial support of a wall of a 3D body: u · e_r = 0 about the axis through ``center``
+    """Radial support of a wall of a 3D body: u · e_r = ``u_r`` about the axis through ``center``
     parallel to z; circumferential and axial motion free (module notes).
 
     Parameters
@@ -66,10 +66,13 @@ class RadialSupport:
         Name in ``mesh.boundaries`` (e.g. the ring's ``outer`` wall).
     center : (float, float)
         Axis position (x, y) [m].
+    u_r : float or callable of x (3, N)
+        Prescribed radial displacement [m] (0: a rigid housing; ε r: a housing grown by ε).
     """
 
     boundary: str
     center: tuple = (0.0, 0.0)
+    u_r: object = 0.0
 
 
 class _Temperature3D:
@@ -233,7 +236,7 @@ def solve_thermoelastic_3d(mesh, temperature, material, fixed: Sequence = (),
             if np.any(r == 0):
                 raise ValueError(f"RadialSupport({s.boundary!r}): a wall node lies on the axis")
             rot[nodes], cos[nodes], sin[nodes] = True, d[0] / r, d[1] / r
-            x_fixed[3 * nodes] = 0.0  # the radial dof after rotation
+            x_fixed[3 * nodes] = at_points(s.u_r, loc[:, nodes], f"RadialSupport({s.boundary!r}).u_r")
             continue
         for c, value in enumerate((s.ux, s.uy, s.uz)):
             if value is not None:

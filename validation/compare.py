@@ -8,6 +8,15 @@ in the housing (at the case's housing temperature, [thermal_state]), as the stud
 Two analytic ring models are shown: the study's, with a free outer face (claim D1 is judged on it,
 as the study did), and the ring held by its housing — the model that backlash, stiffness and the
 thermal transmission error use.
+
+The plane models are then judged against 3D, as the study's FE was 3D: each gear's plane mesh
+extruded over the face width (:mod:`planetherm.validation.model3d`; end faces as real
+convecting boundaries, the ring's outer wall clamped in all three directions like ANSYS's fixed
+support, or held radially only). Side by side per loaded flank: plane stress, plane strain and
+3D (mean over the face width and mid-plane), all on the same plane mesh, each with its own heat
+solution and analytic–FE loop; the plane models' error is relative to the 3D width mean. D1 is
+judged against the plane-stress FE and against the 3D FE, each with the analytic model fed by
+that FE's temperature profile.
 """
 from __future__ import annotations
 
@@ -17,12 +26,15 @@ import numpy as np
 
 from planetherm.case import rad_per_s_to_rpm
 from planetherm.validation import figures
+from planetherm.validation import claims
 from planetherm.validation.cache import Cache
+from planetherm.validation.model3d import PlaneStrainFE
 from planetherm.validation.report_html import Report, docstring_paragraphs
-from planetherm.validation.thermal_chain import LOADED_FLANKS, ChainSettings
-from planetherm.validation.thermal_sweep import build_meshes, thermal_point
+from planetherm.validation.thermal_chain import LOADED_FLANKS, ChainSettings, thermal_chain
+from planetherm.validation.thermal_sweep import CHAIN_VERSION, _inputs, build_meshes, thermal_point
 
-__all__ = ["deformation_rows", "deformation_panels", "run_compare", "FLANK_TITLES", "sector_rows"]
+__all__ = ["deformation_rows", "deformation_panels", "run_compare", "FLANK_TITLES", "sector_rows",
+           "model_rows", "model_temperature_rows", "d1_results", "plane_vs_3d", "MODEL_HEADERS"]
 
 FLANK_TITLES = {("sun", "drive_flank"): "sun (planet side)",
                 ("planet", "drive_flank"): "planet, sun-side flank",
@@ -104,11 +116,94 @@ def sector_rows(sector: dict, full: dict) -> list[list]:
     return rows
 
 
-def run_compare(case, outdir: Path, size_factor: float = 1.0, cache_dir=None, full: bool = False) -> Path:
+MODEL_HEADERS = ["flank", ("plane stress", "µm"), ("plane strain", "µm"), ("3D, width mean", "µm"),
+                 ("3D, mid-plane", "µm"), ("plane stress − 3D", "%"), ("plane strain − 3D", "%"),
+                 ("3D solve", "s")]
+
+
+def _flank_max(res, tag, key="fe_dn"):
+    return float(np.max(res[f"{key}_{tag}"]))
+
+
+def plane_vs_3d(stress: dict, strain: dict, solid: dict) -> dict:
+    """Relative error (%) of the plane models against the 3D width mean, per loaded flank:
+    the largest flank-normal displacement difference over the flank, relative to the 3D maximum
+    (all three on the same plane mesh, so the samples coincide)."""
+    out = {}
+    for g, name in _flanks():
+        tag = f"{g}_{name}"
+        ref = solid[f"fe_dn_{tag}"]
+        scale = np.max(np.abs(ref))
+        out[tag] = {m: float(100 * np.max(np.abs(res[f"fe_dn_{tag}"] - ref)) / scale)
+                    for m, res in (("stress", stress), ("strain", strain))}
+    return out
+
+
+def model_rows(stress: dict, strain: dict, solid: dict) -> list[list]:
+    """One row per loaded flank: maxima of the flank-normal thermal displacement of the three
+    models and the plane models' error against 3D (:func:`plane_vs_3d`)."""
+    err = plane_vs_3d(stress, strain, solid)
+    rows = []
+    for g, name in _flanks():
+        tag = f"{g}_{name}"
+        rows.append([FLANK_TITLES[(g, name)], _flank_max(stress, tag) * 1e6, _flank_max(strain, tag) * 1e6,
+                     _flank_max(solid, tag) * 1e6, _flank_max(solid, tag, "fe_dn_mid") * 1e6,
+                     err[tag]["stress"], err[tag]["strain"], solid.get(f"fe3d_seconds_{g}", float("nan"))])
+    return rows
+
+
+def model_temperature_rows(plane: dict, solid: dict, t_oil_k: float) -> list[list]:
+    """Temperatures (°C) of the plane (2.5D) and 3D heat models and their difference as a share
+    of the 3D rise above the oil inlet ``t_oil_k``: on the loaded flanks and the pitch circle
+    (3D: width means) and the largest anywhere (3D: in the volume, end-face corners included)."""
+    rows = []
+    for g in ("sun", "planet", "ring"):
+        for where, label in (("flank_mean", "loaded flanks"), ("pitch", "pitch circle"),
+                             ("max", "largest anywhere")):
+            a, b = plane[f"T_{g}_{where}"], solid[f"T_{g}_{where}"]
+            rows.append([g, label, a - 273.15, b - 273.15,
+                         100 * (a - b) / (b - t_oil_k) if b != t_oil_k else float("nan")])
+    return rows
+
+
+def d1_results(res: dict) -> "claims.ClaimResult":
+    """Claim D1 on one chain result (ring, analytic against FE, root → tip)."""
+    r = res["flank_r_ring_drive_flank"]
+    order = np.argsort(-r)  # ring root (large r) → tip
+    return claims.check_d1(np.abs(r[order] - r[order][0]), res["an_dn_ring_drive_flank"][order],
+                           res["fe_dn_ring_drive_flank"][order])
+
+
+def model_results(case, op, size_factor: float, layers: int, ring_mounting: str, cache: Cache) -> tuple:
+    """(plane stress, plane strain, 3D) chain results on the whole-gear meshes of ``size_factor``
+    (cached)."""
+    meshes = {}
+
+    def get():
+        if not meshes:
+            meshes.update(build_meshes(case.gearset, size_factor))
+        return meshes
+
+    stress = thermal_point(case, op, ChainSettings(size_factor=size_factor, sector=False), cache, get)
+    strain_settings = ChainSettings(size_factor=size_factor, sector=False)
+    strain = cache.get_or_compute("thermal_chain_plane_strain", _inputs(case, op, strain_settings),
+                                  lambda: thermal_chain(case, op, get(), strain_settings, fe=PlaneStrainFE()),
+                                  version=CHAIN_VERSION)
+    solid = thermal_point(case, op, ChainSettings(size_factor=size_factor, model="3d", layers=layers,
+                                                  ring_mounting=ring_mounting, sector=False), cache, get)
+    return stress, strain, solid
+
+
+def run_compare(case, outdir: Path, size_factor: float = 1.0, cache_dir=None, full: bool = False, *,
+                size_factor_3d: float | None = None, layers: int = 6, ring_mounting: str = "clamped",
+                with_3d: bool = True) -> Path:
     """Write the compare report (HTML + figures + npz) into ``outdir``; return the HTML path.
 
     The chain runs on sector models (one tooth pitch, cyclic symmetry); ``full`` runs it on the
-    whole gears as well and reports how the two agree.
+    whole gears as well and reports how the two agree. The plane-vs-3D part runs plane stress,
+    plane strain and 3D on the whole-gear meshes of ``size_factor_3d`` (default
+    ``max(size_factor, 2)``; 3D sector models are not available yet) with ``layers`` layers and
+    the ring's outer wall ``ring_mounting`` ("clamped" or "radial"); ``with_3d=False`` skips it.
     """
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
@@ -145,4 +240,31 @@ def run_compare(case, outdir: Path, size_factor: float = 1.0, cache_dir=None, fu
     rep.table(["gear", ("pitch circle", "°C"), ("max", "°C"), ("flank mean", "°C")],
               [[g, res[f"T_{g}_pitch"] - 273.15, res[f"T_{g}_max"] - 273.15, res[f"T_{g}_flank_mean"] - 273.15]
                for g in ("sun", "planet", "ring")])
+    if with_3d:
+        sf3 = max(size_factor, 2.0) if size_factor_3d is None else size_factor_3d
+        stress, strain, solid = model_results(case, op, sf3, layers, ring_mounting, cache)
+        np.savez(outdir / "compare_3d.npz", **{f"{m}:{k}": np.asarray(v) for m, res in
+                                               (("stress", stress), ("strain", strain), ("3d", solid))
+                                               for k, v in res.items()})
+        mount = {"clamped": "clamped in all three directions (fixed support)",
+                 "radial": "held radially only (axial and circumferential motion free)"}[ring_mounting]
+        rep.section("Plane models against 3D")
+        rep.text(f"All three models on the meshes of size factor {sf3:g}; 3D: {layers} layers over the "
+                 f"{case.gearset.face_width_m * 1e3:g} mm face width, graded toward the end faces; ring outer "
+                 f"wall {mount}. '3D solve' is the wall-clock time of the gear's 3D solves (every heat "
+                 "solve of the analytic–FE loop and the thermoelastic one).")
+        rep.table(MODEL_HEADERS, model_rows(stress, strain, solid),
+                  caption="Largest flank-normal thermal displacement of each model; plane error = largest "
+                          "difference from the 3D width mean along the flank, relative to the 3D maximum")
+        rep.table(["gear", "where", ("2.5D plane", "°C"), ("3D", "°C"), ("2.5D − 3D", "% of the rise")],
+                  model_temperature_rows(stress, solid, case.lubricant.inlet_temperature_k),
+                  caption="Temperatures: plane model with the end-face sink against 3D with convecting "
+                          "end faces")
+        rows = []
+        for label, res in (("plane-stress FE", stress), ("3D FE (width mean)", solid)):
+            d1 = d1_results(res)
+            rows.append([label, d1.verdict, d1.evidence])
+        rep.table(["D1 judged against", "verdict", "detail"], rows,
+                  caption="D1 (analytic ring deformation follows the FE, rising root → tip, slightly above "
+                          "it) against each FE model, the analytic model fed by that model's temperatures")
     return rep.write(outdir / "compare.html")

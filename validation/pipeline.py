@@ -48,8 +48,11 @@ class RunProfile:
     n_record: int = 128
     map_speeds: int = 16
     map_torques: int = 6
+    model: str = "plane"
 
     def chain_settings(self) -> ChainSettings:
+        if self.model == "3d":  # whole gears (no 3D sectors yet), at most the compare's 3D resolution
+            return ChainSettings(size_factor=max(self.size_factor, 2.0), model="3d", sector=False)
         return ChainSettings(size_factor=self.size_factor)
 
 
@@ -76,10 +79,16 @@ def save_sweep(sweep, path: Path) -> Path:
 
 
 def run_pipeline(case, outdir: Path, quick: bool = False, scheduler=None, workers=None,
-                 case_path=None, profile: RunProfile | None = None) -> Path:
-    """Run everything and write ``outdir``/report.html; returns its path."""
+                 case_path=None, profile: RunProfile | None = None, model: str = "plane") -> Path:
+    """Run everything and write ``outdir``/report.html; returns its path.
+
+    ``model``: the thermal chain's FE model, "plane" or "3d" (:class:`ChainSettings`).
+    """
     t_start = time.perf_counter()
     prof = profile or PROFILES["quick" if quick else "default"]
+    if model != prof.model:
+        from dataclasses import replace
+        prof = replace(prof, model=model)
     outdir = Path(outdir)
     if outdir.exists() and not outdir.is_dir():
         from planetherm.errors import InputError

@@ -65,6 +65,9 @@ class ChainSettings:
     sector : FE on one tooth pitch with rotational periodicity (the flank loads are the same on
         every tooth), the whole-gear answer at 1/z of the cost; False meshes the whole gears.
         :func:`thermal_chain` follows the meshes it is given (sector meshes have ``cut_start``).
+    model : "plane" (plane heat with the end-face sink, plane stress) or "3d" (the meshes extruded
+        over the face width, :mod:`planetherm.validation.model3d`), with ``layers`` layers and the
+        ring's outer wall ``ring_mounting`` "clamped" (all components) or "radial" (u_r only).
     """
 
     size_factor: float = 1.0
@@ -76,8 +79,20 @@ class ChainSettings:
     n_loa: int = 41
     te_harmonics: int = 10
     sector: bool = True
+    model: str = "plane"
+    layers: int = 6
+    ring_mounting: str = "clamped"
 
     def __post_init__(self):
+        if self.model not in ("plane", "3d"):
+            raise InputError("settings.model", self.model, "'plane' or '3d'")
+        if self.ring_mounting not in ("clamped", "radial"):
+            raise InputError("settings.ring_mounting", self.ring_mounting, "'clamped' or 'radial'")
+        if not (isinstance(self.layers, int) and 1 <= self.layers <= 1000):
+            raise InputError("settings.layers", self.layers, "an integer from 1 to 1000")
+        if self.model == "3d" and self.sector:
+            raise InputError("settings.sector", self.sector, "False with model '3d' (3D sector models "
+                             "are not available yet: the 3D chain runs on whole gears)")
         if not self.size_factor > 0:
             raise InputError("settings.size_factor", self.size_factor, "> 0")
         if self.order not in (1, 2):
@@ -235,12 +250,18 @@ def _circle_temperatures(gear, gs, heat, mesh, axis):
     return out
 
 
-def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSettings()) -> dict:
+def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSettings(), fe=None) -> dict:
     """Run the chain at operating point ``op`` on the gear ``meshes`` {"sun", "planet", "ring"}.
 
     Returns a flat dict of floats and arrays (SI; keys documented in :data:`RESULT_KEYS` of
     :mod:`planetherm.validation.pipeline`) so that it can be cached as npz + JSON.
+    ``fe``: the FE model (``solve_heat``, ``solve_thermoelastic``); default :mod:`planetherm.fem`,
+    or the 3D model for ``settings.model == "3d"``.
     """
+    if fe is None and settings.model == "3d":
+        from planetherm.validation.model3d import thermal_chain_3d
+        return thermal_chain_3d(case, op, meshes, settings)
+    fe = fem if fe is None else fe
     gs = case.gearset
     mats = an.case_materials(case)
     lub = case.lubricant
@@ -260,8 +281,8 @@ def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSetting
         heat = {}
         for g in GEARS:
             bcs, end = _heat_problem(case, g, meshes[g], fluxes, w_s, t_oil)
-            heat[g] = fem.solve_heat(meshes[g], mats[g].conductivity_w_per_m_k, bcs, end_faces=end,
-                                     order=settings.order, periodicity=per[g])
+            heat[g] = fe.solve_heat(meshes[g], mats[g].conductivity_w_per_m_k, bcs, end_faces=end,
+                                    order=settings.order, periodicity=per[g])
         new_bulk = {}
         for g in GEARS:
             pts = [flanks[g][name][0] for name in LOADED_FLANKS[g]]
@@ -312,8 +333,8 @@ def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSetting
     elastic = {}
     for g in GEARS:
         fixed = (_housing_wall(eps_housing),) if g == "ring" else ()
-        elastic[g] = fem.solve_thermoelastic(meshes[g], heat[g], mats[g], fixed=fixed, plane="stress", t_ref=t_asm,
-                                             periodicity=per[g])
+        elastic[g] = fe.solve_thermoelastic(meshes[g], heat[g], mats[g], fixed=fixed, plane="stress", t_ref=t_asm,
+                                            periodicity=per[g])
     for g in GEARS:
         rb = gear_radii(gs, g).base_m
         for name in LOADED_FLANKS[g]:

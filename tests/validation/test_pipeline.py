@@ -83,7 +83,7 @@ def test_rerun_resumes_from_cache(quick_run):
 
 
 def test_compare_report(tmp_path):
-    assert main(["compare", "--size-factor", "3", "-o", str(tmp_path)]) == 0
+    assert main(["compare", "--size-factor", "3", "--no-3d", "-o", str(tmp_path)]) == 0  # 3D part: test_model3d.py
     html = tmp_path / "compare.html"
     assert html.is_file() and all((tmp_path / r).is_file() for r in referenced_files(html))
 
