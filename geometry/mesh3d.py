@@ -26,7 +26,7 @@ import numpy as np
 
 from planetherm.errors import InputError
 
-__all__ = ["extrude", "layer_positions", "gear_mesh_3d", "END_FACES", "plane_nodes"]
+__all__ = ["extrude", "layer_positions", "gear_mesh_3d", "END_FACES"]
 
 END_FACES = ("end_face_0", "end_face_1")
 
@@ -125,14 +125,6 @@ def extrude(mesh2d, face_width_m: float, layers: int = 6, grading: float = 1.0):
     if not np.array_equal(named, np.sort(mesh.boundary_facets())):
         raise RuntimeError("named boundaries do not cover the 3D mesh boundary")
     return mesh.with_boundaries(boundaries)
-
-
-def plane_nodes(mesh3d, layers: int) -> int:
-    """Number of plane-mesh nodes of an :func:`extrude` mesh with ``layers`` layers."""
-    n = mesh3d.p.shape[1]
-    if n % (layers + 1):
-        raise InputError("layers", layers, f"a divisor-compatible layer count (mesh has {n} nodes)")
-    return n // (layers + 1)
 
 
 def gear_mesh_3d(gearset, gear: str, size_factor: float = 1.0, layers: int = 6,
