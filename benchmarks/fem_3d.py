@@ -16,7 +16,6 @@ import argparse
 import time
 
 
-
 def _timed(f):
     w, c = time.perf_counter(), time.process_time()
     out = f()
