@@ -121,8 +121,13 @@ MODEL_HEADERS = ["flank", ("plane stress", "µm"), ("plane strain", "µm"), ("3D
                  ("3D solve", "s")]
 
 
+MODEL_TITLES = {**FLANK_TITLES, ("ring", "drive_flank"): "ring"}
+
+
 def _flank_max(res, tag, key="fe_dn"):
-    return float(np.max(res[f"{key}_{tag}"]))
+    """The signed value of largest magnitude along the flank."""
+    v = np.asarray(res[f"{key}_{tag}"])
+    return float(v[np.argmax(np.abs(v))])
 
 
 def plane_vs_3d(stress: dict, strain: dict, solid: dict) -> dict:
@@ -146,7 +151,7 @@ def model_rows(stress: dict, strain: dict, solid: dict) -> list[list]:
     rows = []
     for g, name in _flanks():
         tag = f"{g}_{name}"
-        rows.append([FLANK_TITLES[(g, name)], _flank_max(stress, tag) * 1e6, _flank_max(strain, tag) * 1e6,
+        rows.append([MODEL_TITLES[(g, name)], _flank_max(stress, tag) * 1e6, _flank_max(strain, tag) * 1e6,
                      _flank_max(solid, tag) * 1e6, _flank_max(solid, tag, "fe_dn_mid") * 1e6,
                      err[tag]["stress"], err[tag]["strain"], solid.get(f"fe3d_seconds_{g}", float("nan"))])
     return rows
@@ -254,8 +259,8 @@ def run_compare(case, outdir: Path, size_factor: float = 1.0, cache_dir=None, fu
                  f"wall {mount}. '3D solve' is the wall-clock time of the gear's 3D solves (every heat "
                  "solve of the analytic–FE loop and the thermoelastic one).")
         rep.table(MODEL_HEADERS, model_rows(stress, strain, solid),
-                  caption="Largest flank-normal thermal displacement of each model; plane error = largest "
-                          "difference from the 3D width mean along the flank, relative to the 3D maximum")
+                  caption="Flank-normal thermal displacement of largest magnitude of each model; plane error = "
+                          "largest difference from the 3D width mean along the flank, relative to the 3D maximum")
         rep.table(["gear", "where", ("2.5D plane", "°C"), ("3D", "°C"), ("2.5D − 3D", "% of the rise")],
                   model_temperature_rows(stress, solid, case.lubricant.inlet_temperature_k),
                   caption="Temperatures: plane model with the end-face sink against 3D with convecting "

@@ -67,9 +67,11 @@ def test_plane_heat_model_within_the_biot_estimate(models, case):
 def test_ring_clamped_in_3d_lies_between_plane_stress_and_strain(models, case):
     stress, strain, solid = models
     tag = "ring_drive_flank"
-    assert np.max(stress[f"fe_dn_{tag}"]) < np.max(solid[f"fe_dn_{tag}"]) < np.max(strain[f"fe_dn_{tag}"])
+    # pointwise along the flank (signed: the housing may pull the ring inward)
+    assert np.all(stress[f"fe_dn_{tag}"] < solid[f"fe_dn_{tag}"]) and np.all(solid[f"fe_dn_{tag}"] < strain[f"fe_dn_{tag}"])
     # the mid-plane, farthest from the end faces, is held most like plane strain
-    assert np.max(solid[f"fe_dn_{tag}"]) < np.max(solid[f"fe_dn_mid_{tag}"]) < np.max(strain[f"fe_dn_{tag}"])
+    assert np.all(solid[f"fe_dn_{tag}"] < solid[f"fe_dn_mid_{tag}"])
+    assert np.all(solid[f"fe_dn_mid_{tag}"] < strain[f"fe_dn_{tag}"])
     err = plane_vs_3d(stress, strain, solid)
     # free sun and planet: 3D differs from plane stress only through the non-uniform part of T,
     # so the error is below (1 + nu) (T spread)/(rise above the stress-free temperature)
