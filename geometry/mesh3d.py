@@ -140,8 +140,9 @@ def gear_mesh_3d(gearset, gear: str, size_factor: float = 1.0, layers: int = 6,
     layers : int
         Layers over the face width ``gearset.face_width_m``.
     sector : bool
-        One tooth pitch with cyclic symmetry. Not available yet: it needs the plane sector
-        meshes of the cyclic-symmetry work (raises ``InputError``).
+        One tooth pitch with cyclic symmetry. Not available yet: the plane sector meshes exist
+        (``gear_mesh(..., sector=True)``) but the FE periodicity is plane only (raises
+        ``InputError``).
     grading : float
         Layer grading toward the end faces (0 uniform … 1 cosine).
     **plane_options
@@ -153,7 +154,7 @@ def gear_mesh_3d(gearset, gear: str, size_factor: float = 1.0, layers: int = 6,
         Nodes in m, gear frame (tooth 0 on +x, axis along z from 0 to b).
     """
     if sector:
-        raise InputError("sector", sector, "False (sector meshes need the cyclic-symmetry "
+        raise InputError("sector", sector, "False (3D sector models need a 3D cyclic "
                          "periodicity, not yet available)")
     from .mesh import gear_mesh
 
