@@ -12,6 +12,7 @@ import pytest
 
 import planetherm
 from planetherm import analytic as an
+from planetherm.errors import InputError
 from planetherm import cli
 from planetherm.validation.cache import Cache
 from planetherm.validation.compare import d1_results, model_results, plane_vs_3d, run_compare
@@ -94,4 +95,6 @@ def test_compare_report_shows_the_three_models(models, case, cache_dir, tmp_path
                                           "--size-factor-3d", "2.5"])
     assert (args.layers, args.ring_mounting, args.size_factor_3d, args.no_3d) == (4, "radial", 2.5, False)
     assert cli.build_parser().parse_args(["run", "--model", "3d"]).model == "3d"
-    assert ChainSettings(model="3d").model == "3d"
+    assert ChainSettings(model="3d", sector=False).model == "3d"
+    with pytest.raises(InputError, match="sector"):  # no 3D sector models yet
+        ChainSettings(model="3d")
