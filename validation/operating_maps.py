@@ -1,8 +1,8 @@
 """Speed × torque operating maps of the original system and of every thermal reading.
 
 The thermal data of a map come from the thermal chain on a coarse grid of operating points
-(:data:`THERMAL_GRID_SPEEDS_RPM` within the case's speed range × three torques of its torque
-range) and are interpolated linearly, first in sun speed, then in torque; a cell outside the grid
+(:data:`THERMAL_GRID_SPEEDS_RPM` within the map's speed range and its ends × three torques of its
+torque range) and are interpolated linearly, first in sun speed, then in torque; a cell outside the grid
 raises (no clamping, as in :mod:`.dynamics_stage`). Each cell is then the reading's system of
 :class:`.dynamics_stage.ThermalSweepFactory` at that speed and torque. All systems share the
 original system's scales (k̄, b_c), so one Ω axis serves every map.
@@ -64,10 +64,12 @@ class ThermalMapFactory:
         return fac(float(torque_n_m))
 
 
-def thermal_grid(case, torques_n_m, thermal_points) -> tuple[np.ndarray, np.ndarray, tuple]:
-    """Chain results on the map's thermal grid: (speeds rad/s, torques N·m, rows for
-    :class:`ThermalMapFactory`). ``thermal_points(ops)`` runs the chain (cached)."""
-    lo, hi = min(case.sweeps.speed_rad_per_s), max(case.sweeps.speed_rad_per_s)
+def thermal_grid(speeds_rad_per_s, torques_n_m, thermal_points) -> tuple[np.ndarray, np.ndarray, tuple]:
+    """Chain results on the thermal grid of a map over ``speeds_rad_per_s`` × ``torques_n_m``:
+    (speeds rad/s, torques N·m, rows for :class:`ThermalMapFactory`): the speeds of
+    :data:`THERMAL_GRID_SPEEDS_RPM` inside the map's range and its two ends, three torques (ends
+    and middle). ``thermal_points(ops)`` runs the chain (cached)."""
+    lo, hi = float(np.min(speeds_rad_per_s)), float(np.max(speeds_rad_per_s))
     speeds = np.unique([w for w in map(rpm_to_rad_per_s, THERMAL_GRID_SPEEDS_RPM) if lo <= w <= hi] + [lo, hi])
     torques = np.unique([float(np.min(torques_n_m)), float(np.median(torques_n_m)), float(np.max(torques_n_m))])
     rows = []
@@ -84,7 +86,7 @@ def run_operating_maps(case, base, speeds_rpm, torques_n_m, thermal_points, outd
     from planetherm.validation.progress import progress
 
     speeds = np.asarray([rpm_to_rad_per_s(n) for n in speeds_rpm])
-    g_speeds, g_torques, rows = thermal_grid(case, torques_n_m, thermal_points)
+    g_speeds, g_torques, rows = thermal_grid(speeds, torques_n_m, thermal_points)
     factories = {"original": PlanetaryOperatingFactory(base)}
     factories.update({rd: ThermalMapFactory(base, tuple(g_speeds), tuple(g_torques), rows, rd) for rd in READINGS})
     maps = {}

@@ -264,7 +264,7 @@ def _maps_section(rep, maps, outdir: Path) -> None:
     rep.text(f"{len(any_map.speeds_rad_per_s)} sun speeds × {len(any_map.torques_n_m)} torques per system; each torque "
              "row is a run-up in speed with the state carried. Motion type by the stroboscopic period and the LLE "
              "(chaos: LLE per period > 0.01), impact state of the worst mesh. The thermal readings' data are the chain's "
-             f"on a grid of sun speeds ({', '.join(f'{v:g}' for v in THERMAL_GRID_SPEEDS_RPM)} rpm within the case's "
+             f"on a grid of sun speeds ({', '.join(f'{v:g}' for v in THERMAL_GRID_SPEEDS_RPM)} rpm within the map's "
              "range) × three torques, interpolated linearly. The lines are the study's two operating conditions.")
     rows = []
     for name, m in maps.items():

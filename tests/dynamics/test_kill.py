@@ -49,17 +49,40 @@ def processes_with(marker: str) -> list[int]:
     return out
 
 
-def run_killed(code: str, args: list, kills: int, window_s: tuple, seed: int):
+def files_done(folder, suffix=".json"):
+    """A progress gauge: the number of finished-point files (``suffix``) under ``folder``."""
+    def count():
+        n = 0
+        for root, _, names in os.walk(folder):
+            n += sum(1 for name in names if name.endswith(suffix) and ".tmp" not in name)
+        return n
+    return count
+
+
+def run_killed(code: str, args: list, kills: int, window_s: tuple, seed: int, done=None):
     """Start ``python -c code args``, SIGKILL it ``kills`` times at random moments, each time
     asserting that no process of it is left after 5 s; then let it finish. Returns the number
-    of kills that hit a running process."""
+    of kills that hit a running process.
+
+    With ``done`` (a callable counting finished points) each kill comes a random 0–``window_s[1]``
+    s after one or two more points have finished since the start of that attempt, so that every
+    attempt makes progress and the kills land mid-work whatever the machine's speed; without it,
+    at a random moment in ``window_s`` after the start."""
     rng = random.Random(seed)
     hit = 0
     for _ in range(kills):
         marker = f"planetherm-kill-{uuid.uuid4().hex}"
+        start = done() if done else 0
         proc = subprocess.Popen([sys.executable, "-c", code, *args, marker],
                                 stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-        time.sleep(rng.uniform(*window_s))
+        if done:
+            need = start + rng.randint(1, 2)
+            deadline = time.monotonic() + 300
+            while done() < need and proc.poll() is None and time.monotonic() < deadline:
+                time.sleep(0.02)
+            time.sleep(rng.uniform(0.0, window_s[1]))
+        else:
+            time.sleep(rng.uniform(*window_s))
         if proc.poll() is not None:  # it finished before the kill: nothing left to interrupt
             break
         os.kill(proc.pid, signal.SIGKILL)
@@ -78,8 +101,9 @@ def run_killed(code: str, args: list, kills: int, window_s: tuple, seed: int):
 @pytest.mark.slow
 def test_sweep_killed_five_times_resumes_bit_identical(tmp_path):
     ck = tmp_path / "ck"
+    # 12 points; each attempt is killed within 0.1 s after one or two more points are done
     assert run_killed(SCRIPT.format(here=HERE, settings=SETTINGS), ["2", str(ck)], kills=5,
-                      window_s=(1.0, 4.0), seed=13) == 5
+                      window_s=(0.0, 0.1), seed=13, done=files_done(ck)) == 5
     resumed = BifurcationResult.load(str(ck), stem="result")
     factory = PlanetarySweep(rattling_parameters(), "omega")
     one = bifurcation(factory, VALUES, executor="serial", chunks=4, **SETTINGS)

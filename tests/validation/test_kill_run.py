@@ -37,7 +37,7 @@ import dataclasses
 from planetherm.case import load_case
 from planetherm.validation.pipeline import RunProfile, run_pipeline
 prof = RunProfile("tiny", size_factor=6.0, speeds_rpm=(5000.0, 10000.0), torques_n_m=(100.0, 300.0),
-                  omega_points=4, torque_points=3, n_transient=100, n_record=16)
+                  omega_points=4, torque_points=3, n_transient=100, n_record=16, map_speeds=0)
 case = load_case()
 # an Ω range inside the one of the computed speeds (5000-10000 rpm: Ω 0.16-0.32), so no extra FE points
 case = dataclasses.replace(case, dynamics=dataclasses.replace(case.dynamics, thermal_omega="restrict",
@@ -57,15 +57,14 @@ def _data(folder):
 
 @pytest.mark.slow
 def test_run_killed_five_times_resumes_bit_identical(tmp_path):
-    import time
+    from test_kill import files_done
 
     run_killed(SCRIPT, ["1", str(tmp_path / "one")], kills=0, window_s=(0, 0), seed=0)
-    t0 = time.monotonic()
     run_killed(SCRIPT, ["2", str(tmp_path / "two")], kills=0, window_s=(0, 0), seed=0)
-    wall = time.monotonic() - t0
-    # kill moments scaled by this machine's run time, so that five kills fit in one run's work
-    assert run_killed(SCRIPT, ["2", str(tmp_path / "killed")], kills=5,
-                      window_s=(0.08 * wall, 0.22 * wall), seed=13) == 5
+    # each kill lands within 0.3 s after one or two more cached chain results or sweep points
+    # (the run has 6 chain points and 12 × 3-4 sweep points), whatever the machine's speed
+    assert run_killed(SCRIPT, ["2", str(tmp_path / "killed")], kills=5, window_s=(0.0, 0.3), seed=13,
+                      done=files_done(tmp_path / "killed" / "cache")) == 5
     ref1, ref2, got = (_data(tmp_path / n) for n in ("one", "two", "killed"))
     assert set(got) == set(ref1) == set(ref2) and len(got) > 20
     for k in got:
