@@ -108,7 +108,7 @@ def conduction(basis, k) -> sp.csr_matrix:
 
 def exchange(basis, h) -> sp.csr_matrix:
     """``int h u v`` for scalar P1 (cells or facets); ``h`` at quadrature points."""
-    phi = np.array([basis.basis[i][0].value for i in range(basis.Nbfun)])  # (nb, ne, nq)
+    phi = np.array([np.asarray(basis.basis[i][0]) for i in range(basis.Nbfun)])  # (nb, ne, nq)
     hw = np.broadcast_to(h, basis.dx.shape) * basis.dx
     Ke = np.einsum("ieq,jeq,eq->ije", phi, phi, hw)
     return _coo(basis, Ke)

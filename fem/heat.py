@@ -51,16 +51,16 @@ def lagrange_element(order: int, dim: int = 2):
 def interpolate_scalar(basis, w) -> np.ndarray:
     """Scalar FE function ``w`` at the quadrature points of ``basis``, (nelems, nqp).
 
-    Same values as ``basis.interpolate(w).value`` but without skfem's
+    Same values as ``basis.interpolate(w)`` but without skfem's
     per-call ``split_indices`` (a ``np.unique`` over all dofs that dominated
     large solves).
     """
     w = np.asarray(w, dtype=float)
     if w.shape[0] != basis.N:
         raise ValueError(f"vector has {w.shape[0]} entries; the basis has {basis.N} dofs")
-    out = w[basis.element_dofs[0]][:, None] * basis.basis[0][0].value
+    out = w[basis.element_dofs[0]][:, None] * np.asarray(basis.basis[0][0])
     for i in range(1, basis.Nbfun):
-        out += w[basis.element_dofs[i]][:, None] * basis.basis[i][0].value
+        out += w[basis.element_dofs[i]][:, None] * np.asarray(basis.basis[i][0])
     return out
 
 

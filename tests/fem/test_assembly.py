@@ -56,4 +56,4 @@ def test_fast_path_only_for_affine_p1(mesh):
 def test_interpolate_scalar_matches_skfem(mesh, elem):
     b = Basis(mesh, elem)
     w = np.sin(7 * b.doflocs[0]) * np.cos(5 * b.doflocs[1])
-    assert np.allclose(interpolate_scalar(b, w), b.interpolate(w).value, rtol=0, atol=1e-14)
+    assert np.allclose(interpolate_scalar(b, w), np.asarray(b.interpolate(w)), rtol=0, atol=1e-14)
