@@ -26,6 +26,8 @@ import math
 
 import numpy as np
 
+from planetherm.errors import ModelValidityWarning
+
 from ._common import InputError, as_array, choice, geometry, positive
 
 __all__ = ["SAINSOT_COEFFICIENTS", "SAINSOT_VALIDITY", "SainsotRangeWarning", "sainsot_in_range",
@@ -50,7 +52,7 @@ SAINSOT_COEFFICIENTS = {
 SAINSOT_VALIDITY = {"h_f": (1.4, 7.0), "theta_f": (0.01, 0.12)}
 
 
-class SainsotRangeWarning(UserWarning):
+class SainsotRangeWarning(ModelValidityWarning):
     """The fillet-foundation formula is used outside the (h_f, θ_f) domain of its fit."""
 
 

@@ -371,28 +371,15 @@ class Case:
         return asdict(self)
 
 
-def case_to_toml(case: Case) -> str:
-    """The case as a TOML document in SI field names (what a run records as 'the case as used')."""
-    def fmt(v):
-        if isinstance(v, str):
-            return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
-        if isinstance(v, (tuple, list)):
-            return "[" + ", ".join(fmt(x) for x in v) + "]"
-        return repr(float(v)) if isinstance(v, float) else repr(v)
+def case_to_toml(case: Case, header: str = "case as used (written by planetherm)") -> str:
+    """The case as a TOML document in SI field names, written by :mod:`tomli_w`.
 
-    lines = [f"title = {fmt(case.title)}"]
-    for sec in ("gearset", "material", "lubricant", "operating_point", "dynamics", "thermal_state", "model"):
-        lines.append(f"\n[{sec}]")
-        obj = getattr(case, sec)
-        for f in fields(obj):
-            if getattr(obj, f.name) is not None:  # None = "not given" (TOML has no null)
-                lines.append(f"{f.name} = {fmt(getattr(obj, f.name))}")
-    sw = case.sweeps
-    lines += ["\n[sweeps]", f"speed_torque_n_m = {fmt(sw.speed_torque_n_m)}",
-              f"speed_rpm = {fmt([rad_per_s_to_rpm(w) for w in sw.speed_rad_per_s])}",
-              f"torque_speed_rpm = {fmt(rad_per_s_to_rpm(sw.torque_speed_rad_per_s))}",
-              f"torque_n_m = {fmt(list(sw.torque_n_m))}"]
-    return "\n".join(lines) + "\n"
+    Every section is the dataclass's fields under their own names (floats exact), which
+    :func:`load_case` reads back to an equal case; ``header`` becomes a comment line on top.
+    """
+    from planetherm.case_toml import case_document, dumps
+
+    return dumps(case_document(case), header)
 
 
 # the TOML edge (keys, units, defensive reading) lives in its own module; imported last because

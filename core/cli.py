@@ -1,15 +1,19 @@
 """Command-line interface: ``planetherm <command> [CASE] ...``.
 
 Thin: parses arguments, converts edge units (rpm, N·m, mm), calls the library, prints. Every
-command takes an optional case file; without one it uses the shipped reference case.
+command takes an optional case file; without one it uses the shipped reference case. Bad
+arguments stop with exit status 2 and a message naming them before any work starts
+(:mod:`planetherm.cli_args`); messages go to stderr through :mod:`logging` (``-q``/``-v``).
 """
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
-from planetherm.cli_args import float_in, int_in, output_file, output_folder, speed_rpm, torque_n_m
+from planetherm.cli_args import (connect_scheduler, float_in, int_in, mesh_output, output_file, output_folder,
+                                 png_output, positive_int, size_factor_list, speed_rpm, torque_n_m)
 from planetherm.errors import InputError
 
 __all__ = ["main"]
@@ -87,10 +91,26 @@ def cmd_analytic(args) -> int:
     return 0
 
 
+def _scheduler(args):
+    """The Dask client of ``--scheduler`` (None without), checked before any work; exit 2 if unreachable."""
+    if not getattr(args, "scheduler", None):
+        return None
+    try:
+        return connect_scheduler(args.scheduler)
+    except ValueError as exc:
+        args.parser.error(f"argument --scheduler: {exc}")
+
+
 def cmd_dynamics(args) -> int:
     from planetherm.dynamics.cli_support import dynamics_command
 
-    return dynamics_command(args)
+    case = _case(args)
+    client = _scheduler(args)
+    try:
+        return dynamics_command(args, case=case, scheduler=client)
+    finally:
+        if client is not None:
+            client.close()
 
 
 def cmd_map(args) -> int:
@@ -103,8 +123,19 @@ def cmd_run(args) -> int:
     from planetherm.validation.pipeline import run_pipeline
 
     case = _case(args)
-    out = run_pipeline(case, Path(args.output), quick=args.quick, scheduler=args.scheduler,
-                       workers=args.workers, case_path=args.case, model=args.model)
+    client = _scheduler(args)
+    try:
+        out = run_pipeline(case, Path(args.output), quick=args.quick, scheduler=client,
+                           workers=args.workers, case_path=args.case, model=args.model)
+    finally:
+        if client is not None:
+            client.close()
+    try:
+        summary = json.loads((out.parent / "data" / "run.json").read_text(encoding="utf-8")).get("summary", [])
+    except (OSError, ValueError):
+        summary = []
+    for line in summary:
+        print(line)
     print(f"report: {out}")
     return 0
 
@@ -145,8 +176,7 @@ def cmd_meshstudy(args) -> int:
     from planetherm.validation.meshstudy import run_meshstudy
 
     case = _case(args)
-    factors = tuple(float(f) for f in args.size_factors.split(","))
-    print(f"report: {run_meshstudy(case, Path(args.output), size_factors=factors)}")
+    print(f"report: {run_meshstudy(case, Path(args.output), size_factors=args.size_factors)}")
     return 0
 
 
@@ -154,57 +184,103 @@ def cmd_meshstudy(args) -> int:
 SIZE_FACTOR = float_in(0.0, 10.0, lo_open=True)
 
 
-def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="planetherm", description=__doc__.splitlines()[0])
-    sub = p.add_subparsers(dest="command", required=True)
+def cmd_init(args) -> int:
+    from planetherm.case_template import case_template
 
-    def add(name, func, help_):
-        sp = sub.add_parser(name, help=help_, description=help_)
-        sp.add_argument("case", nargs="?", default=None, help="case file (TOML); default: reference case")
-        sp.set_defaults(func=func)
+    path = Path(args.file)
+    if path.exists() and not args.force:
+        args.parser.error(f"argument FILE: {str(path)!r} exists (use --force to overwrite)")
+    path.write_text(case_template(), encoding="utf-8")
+    print(f"wrote {path} (every key with its reference value; edit, then: planetherm run {path})")
+    return 0
+
+
+def _mesh_file(text: str) -> str:
+    return mesh_output(output_file(text))
+
+
+def _png_file(text: str) -> str:
+    return png_output(output_file(text))
+
+
+class _Formatter(argparse.RawDescriptionHelpFormatter):
+    """Help with the default of every option that has one (argparse's %(default)s convention)."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if ("%(default)" not in text and action.default not in (None, False, argparse.SUPPRESS)
+                and action.option_strings and action.nargs != 0):
+            text += " (default: %(default)s)"
+        return text
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from planetherm import __version__
+
+    p = argparse.ArgumentParser(prog="planetherm", description=__doc__.splitlines()[0],
+                                formatter_class=_Formatter,
+                                epilog="Run 'planetherm COMMAND -h' for the options of a command.")
+    p.add_argument("--version", action="version", version=f"planetherm {__version__}")
+    common = argparse.ArgumentParser(add_help=False)
+    noise = common.add_mutually_exclusive_group()
+    noise.add_argument("-v", "--verbose", action="store_const", const=1, dest="verbosity", default=0,
+                       help="more detail (cache hits, solver choices)")
+    noise.add_argument("-q", "--quiet", action="store_const", const=-1, dest="verbosity",
+                       help="warnings and errors only, no progress bars")
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    def add(name, func, help_, case=True):
+        sp = sub.add_parser(name, help=help_, description=help_, parents=[common], formatter_class=_Formatter)
+        if case:
+            sp.add_argument("case", nargs="?", default=None, metavar="CASE",
+                            help="case file (TOML); default: the shipped reference case")
+        sp.set_defaults(func=func, parser=sp)
         return sp
 
-    sp = add("run", cmd_run, "full pipeline on both operating conditions; writes data, figures and an HTML report")
-    sp.add_argument("-o", "--output", default="planetherm-run", type=output_folder, help="output folder")
+    sp = add("run", cmd_run, "full pipeline on both operating conditions; writes data, FE fields, figures "
+             "and an HTML report")
+    sp.add_argument("-o", "--output", default="planetherm-run", type=output_folder, metavar="DIR", help="output folder")
     sp.add_argument("--quick", action="store_true", help="smoke-run profile: coarse meshes, few points")
     sp.add_argument("--model", choices=("plane", "3d"), default="plane",
                     help="FE model of the thermal chain: plane (2.5D) or 3D (meshes extruded over the face width)")
-    sp.add_argument("--scheduler", default=None, help="Dask scheduler address (default: local processes)")
+    sp.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                    help="Dask scheduler address, e.g. tcp://host:8786 (default: local processes)")
     sp.add_argument("--workers", type=int_in(1, 1024), default=None,
-                    help="local worker processes (default: CPU count)")
+                    help="local worker processes (default: one per CPU, at most one per point)")
     add("geometry", cmd_geometry, "print radii, contact ratios, line-of-action points, phasing and checks")
     sp = add("mesh", cmd_mesh, "mesh one gear with gmsh and write .msh (4.1) or .vtu")
-    sp.add_argument("--gear", choices=("sun", "planet", "ring"), required=True)
+    sp.add_argument("--gear", choices=("sun", "planet", "ring"), required=True, help="which gear")
     sp.add_argument("--size-factor", type=SIZE_FACTOR, default=1.0, help="scales every element size")
     sp.add_argument("--sector", action="store_true",
                     help="one tooth pitch with the periodic cuts cut_start / cut_end")
-    sp.add_argument("-o", "--output", required=True, type=output_file, help="FILE.msh or FILE.vtu")
+    sp.add_argument("-o", "--output", type=_mesh_file, required=True, metavar="FILE", help="FILE.msh or FILE.vtu")
     sp = add("plot-set", cmd_plot_set, "draw the meshed set in mesh position to a PNG")
-    sp.add_argument("--size-factor", type=SIZE_FACTOR, default=2.0)
-    sp.add_argument("-o", "--output", default="planetary-set.png", type=output_file)
+    sp.add_argument("--size-factor", type=SIZE_FACTOR, default=2.0, help="scales every element size")
+    sp.add_argument("-o", "--output", type=_png_file, default="planetary-set.png", metavar="FILE", help="FILE.png")
     sp = add("analytic", cmd_analytic, "profiles along the line of action of both meshes (CSV + figure)")
     sp.add_argument("--speed", type=speed_rpm, default=5000.0, help="sun speed (rpm)")
     sp.add_argument("--torque", type=torque_n_m, default=100.0, help="sun torque (N·m)")
-    sp.add_argument("-o", "--output", default="planetherm-analytic", type=output_folder)
-    sp = sub.add_parser("dynamics", help="bifurcation diagram with LLE over a parameter (data + figures)",
-                        description="bifurcation diagram with LLE over a parameter (data + figures)")
+    sp.add_argument("-o", "--output", default="planetherm-analytic", type=output_folder, metavar="DIR",
+                    help="output folder")
+    sp = add("dynamics", cmd_dynamics, "bifurcation diagram with LLE over a parameter (data + figures); "
+             "the model of the case's original system with its [dynamics] section", case=False)
     from planetherm.dynamics.cli_support import add_dynamics_arguments
 
     add_dynamics_arguments(sp)
-    sp.set_defaults(func=cmd_dynamics)
     sp = add("sensitivity", cmd_sensitivity, "verdict of every claim under every reading at both ends of each "
              "uncertain input (reduced profile; resumable)")
-    sp.add_argument("-o", "--output", default="planetherm-run", type=output_folder,
+    sp.add_argument("-o", "--output", default="planetherm-run", type=output_folder, metavar="DIR",
                     help="output folder (a run folder: its report then lists the flips)")
     sp.add_argument("--inputs", default=None, help="comma-separated input names (default: all)")
     sp.add_argument("--workers", type=int_in(1, 1024), default=None,
                     help="local worker processes (default: CPU count)")
     sp = sub.add_parser("map", help="speed × torque operating map: motion type and impact state (data + figure)",
-                        description="speed × torque operating map: motion type and impact state (data + figure)")
+                        description="speed × torque operating map: motion type and impact state (data + figure)",
+                        parents=[common], formatter_class=_Formatter)
     from planetherm.dynamics.map_cli import add_map_arguments
 
     add_map_arguments(sp)
-    sp.set_defaults(func=cmd_map)
+    sp.set_defaults(func=cmd_map, parser=sp)
     sp = add("compare", cmd_compare, "FE against analytic thermal deformation along the meshing line")
     sp.add_argument("--size-factor", type=SIZE_FACTOR, default=None,
                     help="element-size scale (default: the run's, 0.177; sector models)")
@@ -217,21 +293,36 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--ring-mounting", choices=("clamped", "radial"), default="clamped",
                     help="ring outer wall in 3D: all components held (fixed support) or radial only")
     sp.add_argument("--no-3d", action="store_true", help="skip the plane-vs-3D comparison")
-    sp.add_argument("-o", "--output", default="planetherm-compare", type=output_folder)
+    sp.add_argument("-o", "--output", default="planetherm-compare", type=output_folder, metavar="DIR",
+                    help="output folder")
     sp = add("meshstudy", cmd_meshstudy, "mesh-convergence study: observed order, Richardson, GCI")
-    sp.add_argument("--size-factors", default="0.354,0.25,0.177",
-                    help="comma-separated, coarse to fine (default: ending at the run's mesh)")
-    sp.add_argument("-o", "--output", default="planetherm-meshstudy", type=output_folder)
+    sp.add_argument("--size-factors", type=size_factor_list, default="0.354,0.25,0.177", metavar="F1,F2,...",
+                    help="comma-separated element-size factors, coarse to fine (default: ending at the run's mesh)")
+    sp.add_argument("-o", "--output", default="planetherm-meshstudy", type=output_folder, metavar="DIR",
+                    help="output folder")
+    sp = add("init", cmd_init, "write a case file template with every key, its unit and reference value",
+             case=False)
+    sp.add_argument("file", nargs="?", default="case.toml", metavar="FILE", help="the file to write (default: case.toml)")
+    sp.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
     return p
 
 
 def main(argv=None) -> int:
+    from planetherm.logs import configure
+
     args = build_parser().parse_args(argv)
+    configure(args.verbosity)
+    from planetherm.validation.validity import ModelWarnings
+
     try:
-        return args.func(args)
+        with ModelWarnings(emit=True):  # each model-validity warning once, through logging
+            return args.func(args)
     except InputError as exc:
         print(f"planetherm: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("planetherm: interrupted (finished stages are cached; run again to resume)", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -2,15 +2,20 @@
 
 Each returns a converter for ``add_argument(type=...)``; a bad value raises
 :class:`argparse.ArgumentTypeError`, which argparse turns into ``usage … error: argument
---points: …`` and exit status 2 — the argument named, no traceback.
+--points: …`` and exit status 2 — the argument named, no traceback. :func:`connect_scheduler` is
+the one check that needs the network; it runs before a command creates anything.
 """
 from __future__ import annotations
 
 import argparse
 import math
 import os
+import socket
+from pathlib import Path
+from urllib.parse import urlsplit
 
-__all__ = ["int_in", "float_in", "output_folder", "output_file", "speed_rpm", "torque_n_m"]
+__all__ = ["int_in", "float_in", "output_folder", "output_file", "speed_rpm", "torque_n_m", "positive_float",
+           "positive_int", "size_factor_list", "mesh_output", "png_output", "connect_scheduler", "SCHEDULER_TIMEOUT_S"]
 
 
 def int_in(lo: int, hi: int):
@@ -81,3 +86,95 @@ def speed_rpm(text: str) -> float:
 def torque_n_m(text: str) -> float:
     """A sun torque in N·m within the case's plausibility range."""
     return _op_bound("torque")(text)
+
+
+SCHEDULER_TIMEOUT_S = 4.0  # the whole check stays under 5 s
+DEFAULT_DASK_PORT = 8786
+
+
+def positive_float(text: str) -> float:
+    """A finite number > 0."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"{text!r}: allowed a finite number > 0")
+    return v
+
+
+def positive_int(text: str) -> int:
+    """An integer >= 1."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: allowed an integer >= 1")
+    return v
+
+
+def size_factor_list(text: str) -> tuple[float, ...]:
+    """Comma-separated size factors, at least two, each a finite number > 0 (``2,1.41,1``)."""
+    parts = [p.strip() for p in text.split(",")]
+    out = []
+    for i, p in enumerate(parts):
+        try:
+            out.append(positive_float(p))
+        except argparse.ArgumentTypeError:
+            raise argparse.ArgumentTypeError(
+                f"item {i + 1} of {text!r} is {p!r}: allowed comma-separated numbers > 0, "
+                "coarse to fine, e.g. 2,1.41,1") from None
+    if len(out) < 2:
+        raise argparse.ArgumentTypeError(f"{text!r}: allowed at least two size factors, e.g. 2,1.41,1")
+    return tuple(out)
+
+
+def _suffix(allowed: tuple[str, ...]):
+    def check(text: str) -> str:
+        if Path(text).suffix.lower() not in allowed:
+            raise argparse.ArgumentTypeError(f"{text!r}: allowed a file name ending in " + " or ".join(allowed))
+        return text
+
+    return check
+
+
+mesh_output = _suffix((".msh", ".vtu"))
+png_output = _suffix((".png",))
+
+
+def _host_port(address: str):
+    url = urlsplit(address if "://" in address else f"tcp://{address}")
+    if url.scheme not in ("tcp", "tls"):
+        return None  # inproc://, ucx://: no socket to test; the Dask client tests it
+    try:
+        port = url.port or DEFAULT_DASK_PORT
+    except ValueError:
+        raise ValueError(f"{address!r} has no valid port") from None
+    if not url.hostname:
+        raise ValueError(f"{address!r} has no host")
+    return url.hostname, port
+
+
+def connect_scheduler(address: str, timeout_s: float = SCHEDULER_TIMEOUT_S):
+    """A :class:`dask.distributed.Client` of the scheduler at ``address``, or ValueError saying
+    why not, within about ``timeout_s`` seconds (a refused port fails at once).
+
+    The caller closes the client.
+    """
+    hp = _host_port(address)
+    if hp is not None:
+        try:
+            with socket.create_connection(hp, timeout=timeout_s / 2):
+                pass
+        except OSError as exc:
+            reason = "timed out" if isinstance(exc, socket.timeout) else (exc.strerror or str(exc))
+            raise ValueError(f"cannot reach the Dask scheduler at {address!r} ({reason})") from None
+    from dask.distributed import Client
+
+    try:
+        return Client(address, timeout=f"{timeout_s / 2:g}s")
+    except (Exception, MemoryError) as exc:  # OSError, TimeoutError, distributed's own; garbage from a non-Dask peer
+        detail = str(exc)
+        detail = detail if len(detail) <= 100 else detail[:97] + "..."
+        raise ValueError(f"no Dask scheduler answers at {address!r} ({type(exc).__name__}: {detail})") from None

@@ -11,7 +11,7 @@ import difflib
 import math
 from dataclasses import dataclass, replace
 
-__all__ = ["InputError", "Problem", "Problems", "check_range", "describe_range", "restate", "suggest"]
+__all__ = ["InputError", "ModelValidityWarning", "Problem", "Problems", "check_range", "describe_range", "restate", "suggest"]
 
 
 @dataclass(frozen=True)
@@ -189,3 +189,12 @@ def suggest(name: str, choices) -> str:
     """A 'did you mean' hint for an unknown key, or an empty string."""
     close = difflib.get_close_matches(str(name), [str(c) for c in choices], n=1, cutoff=0.6)
     return f"Did you mean {close[0]!r}?" if close else ""
+
+
+class ModelValidityWarning(UserWarning):
+    """A model (fit, correlation, closed form) is used outside the domain its source states.
+
+    The result is still computed; a run reports each distinct warning once, in its log and in the
+    report's summary (:mod:`planetherm.validation.validity`).
+    """
+

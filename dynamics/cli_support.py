@@ -14,18 +14,38 @@ __all__ = ["run_dynamics", "dynamics_command", "add_dynamics_arguments", "parame
 
 
 def parameters_for_case(case=None, **overrides):
-    """PlanetaryParameters of a case file (via planetherm.case.load_case and the geometry
-    builder) or, when that is unavailable or ``case`` is None, the built-in reference set."""
-    from .parameters import planetary_parameters, reference_parameters
+    """PlanetaryParameters of the original (cold) system of a case, as ``planetherm run`` builds it.
 
-    if case is not None:
-        from planetherm.case import load_case
+    ``case``: a :class:`planetherm.case.Case`, a case-file path, or None for the shipped reference
+    case (``core/data/reference.toml``). Mesh stiffness: the cold potential-energy stiffness wave
+    of each mesh (:func:`planetherm.analytic.mesh_stiffness_cycle`, Fourier series); half backlash:
+    half the cold normal backlash of the design allowances (:func:`planetherm.analytic.backlash_change`);
+    damping ratio, first-harmonic static transmission error (both meshes) and friction coefficient
+    from the case's ``[dynamics]`` section; sun torque from ``[operating_point]``. ``overrides``
+    go to :func:`planetherm.dynamics.planetary_parameters`.
+    """
+    from planetherm import analytic as an
+    from planetherm.case import Case, load_case
 
-        c = load_case(case)
-        material = getattr(c, "material", None) or getattr(c, "sun_material")
-        return planetary_parameters(c.gearset, material,
-                                    sun_torque_n_m=c.operating_point.sun_torque_n_m, **overrides)
-    return reference_parameters(**overrides)
+    from .parameters import MeshStiffness, planetary_parameters
+
+    c = case if isinstance(case, Case) else load_case(case)
+    gs, d = c.gearset, c.dynamics
+    mats = an.case_materials(c)
+    cold = {g: 0.0 for g in ("sun", "planet", "ring")}
+    stiffness, half_backlash = {}, {}
+    for mesh in ("sun_planet", "planet_ring"):
+        cyc = an.mesh_stiffness_cycle(gs, mesh, mats)
+        stiffness[mesh] = MeshStiffness.fourier(float(cyc.mean_n_per_m), np.asarray(cyc.cosine_n_per_m, float),
+                                                np.asarray(cyc.sine_n_per_m, float))
+        half_backlash[mesh] = float(an.backlash_change(gs, mesh, mats, cold).nominal_m) / 2
+    te = ((d.transmission_error_m,), (0.0,))
+    kw = dict(sun_torque_n_m=c.operating_point.sun_torque_n_m, damping_ratio=d.damping_ratio,
+              friction_coefficient=d.friction_coefficient, transmission_error_sun_planet=te,
+              transmission_error_planet_ring=te, half_backlash_m=half_backlash,
+              sun_planet_stiffness=stiffness["sun_planet"], planet_ring_stiffness=stiffness["planet_ring"])
+    kw.update(overrides)
+    return planetary_parameters(gs, c.material, **kw)
 
 
 def run_dynamics(output_dir, *, case=None, params=None, sweep="omega", start=0.5, stop=2.0,
@@ -98,25 +118,41 @@ def add_dynamics_arguments(parser):
     """Add the ``dynamics`` sub-command options to an argparse parser."""
     from planetherm.cli_args import float_in, int_in, output_folder
 
-    parser.add_argument("case", nargs="?", default=None, help="case TOML (default: reference)")
-    parser.add_argument("--sweep", default="omega", help="parameter to sweep (default omega)")
-    parser.add_argument("--from", dest="start", type=float_in(), default=0.5)
-    parser.add_argument("--to", dest="stop", type=float_in(), default=2.0)
-    parser.add_argument("--points", type=int_in(1, 100_000), default=101)
-    parser.add_argument("--direction", choices=("up", "down"), default="up")
+    parser.add_argument("case", nargs="?", default=None, metavar="CASE",
+                        help="case file (TOML); default: the shipped reference case")
+    parser.add_argument("--sweep", default="omega",
+                        help="parameter to sweep: omega (Ω = ω_m/ω_n), torque (N·m), backlash (m), damping, "
+                             "friction, sun_speed_rpm, stiffness_scale, or a field of PlanetaryParameters")
+    parser.add_argument("--from", dest="start", type=float_in(), default=0.5, help="first value of the sweep")
+    parser.add_argument("--to", dest="stop", type=float_in(), default=2.0, help="last value of the sweep")
+    parser.add_argument("--points", type=int_in(1, 100_000), default=101, help="number of sweep values")
+    parser.add_argument("--direction", choices=("up", "down"), default="up", help="sweep direction")
     parser.add_argument("--both", action="store_true", help="up and down sweeps")
-    parser.add_argument("--transient", type=int_in(0, 10_000_000), default=500, help="transient mesh periods")
-    parser.add_argument("--record", type=int_in(1, 10_000_000), default=200, help="recorded mesh periods")
-    parser.add_argument("--workers", type=int_in(1, 1024), default=None)
-    parser.add_argument("--scheduler", default=None, help="dask scheduler address")
-    parser.add_argument("-o", "--output", default="dynamics_out", type=output_folder)
+    parser.add_argument("--transient", type=int_in(0, 10_000_000), default=500,
+                        help="transient mesh periods discarded per point")
+    parser.add_argument("--record", type=int_in(1, 10_000_000), default=200, help="recorded mesh periods per point")
+    parser.add_argument("--workers", type=int_in(1, 1024), default=None,
+                        help="local worker processes (default: one per CPU)")
+    parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                        help="Dask scheduler address, e.g. tcp://host:8786 (default: local processes)")
+    parser.add_argument("-o", "--output", default="dynamics_out", type=output_folder, metavar="DIR",
+                        help="output folder")
     return parser
 
 
-def dynamics_command(args):
-    """Entry for an argparse namespace made with :func:`add_dynamics_arguments`."""
-    run_dynamics(args.output, case=args.case, sweep=args.sweep, start=args.start, stop=args.stop,
+def dynamics_command(args, case=None, scheduler=None):
+    """Entry for an argparse namespace made with :func:`add_dynamics_arguments`.
+
+    ``case``: the loaded case (default: ``args.case`` or the reference case); ``scheduler``: a
+    connected Dask client or an address (default ``args.scheduler``). The swept parameter is
+    checked before any work (an unknown name stops with :class:`planetherm.errors.InputError`).
+    """
+    from .parameters import with_parameter
+
+    params = parameters_for_case(case if case is not None else args.case)
+    with_parameter(params, args.sweep, float(args.start))
+    run_dynamics(args.output, params=params, sweep=args.sweep, start=args.start, stop=args.stop,
                  points=args.points, direction=args.direction, both=args.both,
                  n_transient=args.transient, n_record=args.record, workers=args.workers,
-                 scheduler=args.scheduler)
+                 scheduler=scheduler if scheduler is not None else args.scheduler)
     return 0

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import logging
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -20,12 +21,16 @@ from pathlib import Path
 import numpy as np
 
 from planetherm.case import rpm_to_rad_per_s
+from planetherm.logs import stage
 from planetherm.validation import provenance
+from planetherm.validation.atomic import write_atomic
 from planetherm.validation.cache import Cache
 from planetherm.validation.thermal_chain import ChainSettings
 from planetherm.validation.thermal_sweep import run_thermal_points, run_thermal_sweep
 
 __all__ = ["RunProfile", "PROFILES", "run_pipeline", "save_sweep"]
+
+log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -83,6 +88,10 @@ def run_pipeline(case, outdir: Path, quick: bool = False, scheduler=None, worker
     """Run everything and write ``outdir``/report.html; returns its path.
 
     ``model``: the thermal chain's FE model, "plane" or "3d" (:class:`ChainSettings`).
+
+    Logs one line per stage with its wall time (logger ``planetherm.validation.pipeline``), each
+    distinct model-validity warning once, and writes the main results to ``data/run.json``
+    (``summary``, printed by ``planetherm run``).
     """
     t_start = time.perf_counter()
     prof = profile or PROFILES["quick" if quick else "default"]
@@ -102,45 +111,65 @@ def run_pipeline(case, outdir: Path, quick: bool = False, scheduler=None, worker
 
 def _run(case, outdir, prof, scheduler, workers, case_path, t_start) -> Path:
     from planetherm.validation.dynamics_stage import run_dynamics_stage
+    from planetherm.validation.field_figures import field_figures
+    from planetherm.validation.fields import write_run_fields
     from planetherm.validation.pipeline_report import write_report
+    from planetherm.validation.run_summary import summary_lines
+    from planetherm.validation.validity import ModelWarnings, probe_case
 
     (outdir / "data").mkdir(parents=True, exist_ok=True)
     (outdir / "figures").mkdir(parents=True, exist_ok=True)
     cache = Cache(outdir / "cache")
     provenance.collect(case=case, case_path=case_path, extra={"profile": asdict(prof)}).write(outdir)
 
-    speeds = None if prof.speeds_rpm is None else [rpm_to_rad_per_s(n) for n in prof.speeds_rpm]
-    speed_sweep, torque_sweep = run_thermal_sweep(case, prof.chain_settings(), cache, speeds, prof.torques_n_m,
-                                                  workers=workers, scheduler=scheduler)
-    save_sweep(speed_sweep, outdir / "data" / "thermal_speed.npz")
-    save_sweep(torque_sweep, outdir / "data" / "thermal_torque.npz")
+    with ModelWarnings(emit=True) as validity:
+        probe_case(case)
+        speeds = None if prof.speeds_rpm is None else [rpm_to_rad_per_s(n) for n in prof.speeds_rpm]
+        n_points = len(prof.speeds_rpm or case.sweeps.speed_rad_per_s) + len(prof.torques_n_m or case.sweeps.torque_n_m)
+        with stage(f"thermal chain, FE ({n_points} points)", log):
+            speed_sweep, torque_sweep = run_thermal_sweep(case, prof.chain_settings(), cache, speeds,
+                                                          prof.torques_n_m, workers=workers, scheduler=scheduler)
+            save_sweep(speed_sweep, outdir / "data" / "thermal_speed.npz")
+            save_sweep(torque_sweep, outdir / "data" / "thermal_torque.npz")
+        with stage("FE fields (VTU, XDMF)", log):
+            fields = write_run_fields(case, prof.chain_settings(), cache, speed_sweep, torque_sweep, outdir)
+            if fields["missing"]:
+                log.warning("FE fields missing from the cache for %s", ", ".join(fields["missing"]))
 
-    def thermal_points(ops):
-        return run_thermal_points(case, prof.chain_settings(), cache, ops, workers=workers, scheduler=scheduler,
-                                  desc="thermal chain (FE), dynamics' extra points")
+        def thermal_points(ops):
+            return run_thermal_points(case, prof.chain_settings(), cache, ops, workers=workers, scheduler=scheduler,
+                                      desc="thermal chain (FE), dynamics' extra points")
 
-    dyn = run_dynamics_stage(case, prof, speed_sweep, torque_sweep, outdir, cache, thermal_points,
-                             scheduler=scheduler, workers=workers)
-    save_sweep(dyn.speed_sweep, outdir / "data" / "thermal_speed_dynamics.npz")
-    save_sweep(dyn.rich_torque_sweep, outdir / "data" / "thermal_torque_rich.npz")
-    maps = {}
-    if prof.map_speeds and prof.map_torques:
-        from planetherm.case import rad_per_s_to_rpm
-        from planetherm.validation.operating_maps import run_operating_maps
+        with stage("dynamics (bifurcation diagrams)", log):
+            dyn = run_dynamics_stage(case, prof, speed_sweep, torque_sweep, outdir, cache, thermal_points,
+                                     scheduler=scheduler, workers=workers)
+            save_sweep(dyn.speed_sweep, outdir / "data" / "thermal_speed_dynamics.npz")
+            save_sweep(dyn.rich_torque_sweep, outdir / "data" / "thermal_torque_rich.npz")
+        maps = {}
+        if prof.map_speeds and prof.map_torques:
+            from planetherm.case import rad_per_s_to_rpm
+            from planetherm.validation.operating_maps import run_operating_maps
 
-        s_lo, s_hi = (rad_per_s_to_rpm(f(speed_sweep.x)) for f in (np.min, np.max))
-        maps = run_operating_maps(case, dyn.base, np.linspace(s_lo, s_hi, prof.map_speeds),
-                                  np.linspace(float(np.min(torque_sweep.x)), float(np.max(torque_sweep.x)),
-                                              prof.map_torques), thermal_points, outdir, cache, prof,
-                                  scheduler=scheduler, workers=workers)
-    from planetherm.validation.sensitivity import reference_point_sensitivity
+            with stage("operating maps", log):
+                s_lo, s_hi = (rad_per_s_to_rpm(f(speed_sweep.x)) for f in (np.min, np.max))
+                maps = run_operating_maps(case, dyn.base, np.linspace(s_lo, s_hi, prof.map_speeds),
+                                          np.linspace(float(np.min(torque_sweep.x)), float(np.max(torque_sweep.x)),
+                                                      prof.map_torques), thermal_points, outdir, cache, prof,
+                                          scheduler=scheduler, workers=workers)
+        from planetherm.validation.sensitivity import reference_point_sensitivity
 
-    # differences between variants at one mesh: a coarser mesh than the run's is enough (size factor >= 2)
-    sens_settings = dataclasses.replace(prof.chain_settings(), size_factor=max(prof.size_factor, 2.0))
-    sens = reference_point_sensitivity(case, sens_settings, cache, lambda c, ops: run_thermal_points(
-        c, sens_settings, cache, ops, workers=workers, scheduler=scheduler, desc="sensitivity (FE)"))
-    elapsed = time.perf_counter() - t_start
-    report = write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir, elapsed, sensitivity=sens, maps=maps)
-    (outdir / "data" / "run.json").write_text(json.dumps(
-        {"profile": asdict(prof), "elapsed_s": elapsed, "report": report.name}, indent=2))
+        # differences between variants at one mesh: a coarser mesh than the run's is enough (size factor >= 2)
+        sens_settings = dataclasses.replace(prof.chain_settings(), size_factor=max(prof.size_factor, 2.0))
+        with stage("sensitivity at the reference point", log):
+            sens = reference_point_sensitivity(case, sens_settings, cache, lambda c, ops: run_thermal_points(
+                c, sens_settings, cache, ops, workers=workers, scheduler=scheduler, desc="sensitivity (FE)"))
+    with stage("figures and report", log):
+        field_figs = field_figures(case, fields["reference"], outdir / "figures")
+        elapsed = time.perf_counter() - t_start
+        report = write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir, elapsed, sensitivity=sens,
+                              maps=maps, model_warnings=validity.messages(), field_figures=field_figs)
+    summary = summary_lines(case, speed_sweep, torque_sweep, dyn, outdir, validity.messages())
+    write_atomic(outdir / "data" / "run.json", json.dumps(
+        {"profile": asdict(prof), "elapsed_s": time.perf_counter() - t_start, "report": report.name,
+         "model_warnings": validity.messages(), "summary": summary}, indent=2) + "\n")
     return report

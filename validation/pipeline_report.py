@@ -353,10 +353,16 @@ def _mesh_rows(case, prof, outdir):
 
 
 def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elapsed_s: float,
-                 sensitivity=None, maps=None) -> Path:
+                 sensitivity=None, maps=None, model_warnings=(), field_figures=None) -> Path:
     """Figures, claims, data summary and ``report.html`` in ``outdir``; ``sensitivity`` a
     :class:`~planetherm.validation.sensitivity.ReferenceSensitivity` (and ``outdir``/sensitivity.json
-    of ``planetherm sensitivity``, if there) adds the sensitivity section."""
+    of ``planetherm sensitivity``, if there) adds the sensitivity section.
+
+    ``model_warnings``: distinct model-validity messages of the run (listed in the summary);
+    ``field_figures``: the FE field maps of :func:`planetherm.validation.field_figures.field_figures`.
+    """
+    from planetherm.validation.field_figures import add_field_section
+    from planetherm.validation.validity import add_to_report
     figdir = Path(outdir) / "figures"
     fig = _figures(case, speed_sweep, torque_sweep, dyn, figdir)
     by_reading = claims_by_reading(case, speed_sweep, torque_sweep, dyn)
@@ -405,6 +411,7 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
                                                " at the reference point"],
         *_mesh_rows(case, prof, outdir),
     ], caption="Run summary")
+    add_to_report(rep, model_warnings)
 
     rep.section("Thermal model")
     rep.text(*docstring_paragraphs(CHAIN_DOC.split("\n\n", 1)[1]))
@@ -419,6 +426,7 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
     rows = [[t] + [torque_sweep.scalar(f"T_{g}_{w}")[i] - ZERO_C for g, ws in LOCATIONS.items() for w in ws]
             for i, t in enumerate(torque_sweep.x)]
     rep.table(["sun torque (N·m)"] + headers[1:], rows, caption="Temperatures, condition 2", fmt="{:.2f}")
+    add_field_section(rep, field_figures)
     rep.section("Along the line of action: flash and contact temperature")
     rep.figure(fig["loa"], "Flash temperature (Blok, AGMA 925 form), bulk (FE, at the contact point) and contact "
                "temperature, Hertz pressure and backlash change along each line of action.",

@@ -1,7 +1,9 @@
 """Progress bars for long pipeline stages: a thin layer over :mod:`tqdm`.
 
-Bars are shown only on an interactive terminal, and never when the environment variable
-``PLANETHERM_NO_PROGRESS`` is set to ``1`` (or ``true``/``yes``): logs and CI output stay clean.
+Bars are shown only on an interactive terminal, and never when tqdm's own switch
+``TQDM_DISABLE`` or ``PLANETHERM_NO_PROGRESS`` is set to ``1`` (or ``true``/``yes``), or the CLI
+runs with ``-q``: logs and CI output stay clean. Other ``TQDM_*`` variables (``TQDM_MININTERVAL``,
+``TQDM_NCOLS``, ...) reach tqdm unchanged.
 Messages printed while a bar runs should go through :func:`write` so they do not break it.
 """
 from __future__ import annotations
@@ -12,15 +14,21 @@ from typing import Iterable, TextIO, TypeVar
 
 from tqdm.auto import tqdm
 
-__all__ = ["ENV_DISABLE", "progress_enabled", "progress", "write"]
+__all__ = ["ENV_DISABLE", "ENV_TQDM_DISABLE", "progress_enabled", "progress", "write"]
 
 ENV_DISABLE = "PLANETHERM_NO_PROGRESS"
+ENV_TQDM_DISABLE = "TQDM_DISABLE"  # tqdm >= 4.66 reads TQDM_* as defaults; an explicit disable= would override it
 T = TypeVar("T")
 
 
 def progress_enabled(stream: TextIO | None = None) -> bool:
     """Whether bars are shown: ``stream`` (default stderr) is a TTY and not disabled by env."""
-    if os.environ.get(ENV_DISABLE, "").strip().lower() in ("1", "true", "yes", "on"):
+    from planetherm.logs import verbosity
+
+    for var in (ENV_DISABLE, ENV_TQDM_DISABLE):
+        if os.environ.get(var, "").strip().lower() in ("1", "true", "yes", "on"):
+            return False
+    if verbosity() < 0:
         return False
     stream = sys.stderr if stream is None else stream
     try:

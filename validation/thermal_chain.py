@@ -250,8 +250,12 @@ def _circle_temperatures(gear, gs, heat, mesh, axis):
     return out
 
 
-def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSettings(), fe=None) -> dict:
+def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSettings(), fe=None,
+                  fields=None) -> dict:
     """Run the chain at operating point ``op`` on the gear ``meshes`` {"sun", "planet", "ring"}.
+
+    ``fields``, if given, is called as ``fields(gear, heat_solution, elastic_solution, material)``
+    for every gear once the FE solutions are final (:class:`planetherm.validation.fields.FieldSink`).
 
     Returns a flat dict of floats and arrays (SI; keys documented in :data:`RESULT_KEYS` of
     :mod:`planetherm.validation.pipeline`) so that it can be cached as npz + JSON.
@@ -335,6 +339,8 @@ def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSetting
         fixed = (_housing_wall(eps_housing),) if g == "ring" else ()
         elastic[g] = fe.solve_thermoelastic(meshes[g], heat[g], mats[g], fixed=fixed, plane="stress", t_ref=t_asm,
                                             periodicity=per[g])
+        if fields is not None:
+            fields(g, heat[g], elastic[g], mats[g])
     for g in GEARS:
         rb = gear_radii(gs, g).base_m
         for name in LOADED_FLANKS[g]:

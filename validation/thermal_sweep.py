@@ -13,11 +13,13 @@ import numpy as np
 from planetherm.case import OperatingPoint
 from planetherm.errors import InputError
 from planetherm.validation.cache import Cache
+from planetherm.validation.fields import FIELDS_STAGE, FieldSink, store_fields
 from planetherm.validation.progress import progress
+from planetherm.validation.validity import ModelWarnings, reissue
 from planetherm.validation.thermal_chain import ChainSettings, thermal_chain
 
 __all__ = ["build_meshes", "ThermalSweep", "run_thermal_sweep", "run_thermal_points", "thermal_point",
-           "CHAIN_VERSION"]
+           "field_key", "CHAIN_VERSION"]
 
 CHAIN_VERSION = 2  # raise when thermal_chain's results change meaning (2: reference state, held ring, TE)
 
@@ -72,11 +74,30 @@ def thermal_point(case, op: OperatingPoint, settings: ChainSettings, cache: Cach
     """One cached chain run; ``meshes_fn()`` builds the meshes only on a cache miss.
 
     A result with a NaN or infinite value is neither cached nor returned: :class:`InputError`
-    names the operating point and the first non-finite results.
+    names the operating point and the first non-finite results. The FE fields of a plane-model
+    run go to the cache beside the result (:mod:`.fields`; the 3D model writes none yet).
     """
-    return cache.get_or_compute("thermal_chain", _inputs(case, op, settings),
-                                lambda: finite_result(thermal_chain(case, op, meshes_fn(), settings),
-                                                      "thermal chain", op), version=CHAIN_VERSION)
+    plane = getattr(settings, "model", "plane") == "plane"
+
+    def compute():
+        sink = None
+        if plane:
+            sink = FieldSink(copies={g: case.gearset.teeth(g) for g in ("sun", "planet", "ring")}
+                             if getattr(settings, "sector", False) else None)
+        res = finite_result(thermal_chain(case, op, meshes_fn(), settings, fields=sink), "thermal chain", op)
+        if sink is not None:
+            store_fields(cache, field_key(case, op, settings, cache), case, settings, sink)
+        return res
+
+    if plane and cache.enabled and not cache.paths(FIELDS_STAGE, field_key(case, op, settings, cache))[1].exists():
+        # a result cached before its FE fields were kept: compute both again
+        cache.remove("thermal_chain", cache.key("thermal_chain", _inputs(case, op, settings), version=CHAIN_VERSION))
+    return cache.get_or_compute("thermal_chain", _inputs(case, op, settings), compute, version=CHAIN_VERSION)
+
+
+def field_key(case, op: OperatingPoint, settings: ChainSettings, cache: Cache) -> str:
+    """Cache key of the FE fields of one chain run (same inputs as the chain result)."""
+    return cache.key(FIELDS_STAGE, _inputs(case, op, settings), version=CHAIN_VERSION)
 
 
 def finite_result(result: dict, stage: str, op: OperatingPoint) -> dict:
@@ -119,7 +140,10 @@ _MESHES: dict = {}  # per-process mesh store of the workers: (gearset, size_fact
 
 
 def _chain_job(case, op, settings, cache_root):
-    """Worker: one cached chain run; meshes built once per process (gmsh on its main thread)."""
+    """Worker: one cached chain run; meshes built once per process (gmsh on its main thread).
+
+    Returns (result, model-validity warnings): the parent reports each distinct one once.
+    """
     key = (case.gearset, settings.size_factor, settings.sector)
 
     def meshes_fn():
@@ -128,7 +152,15 @@ def _chain_job(case, op, settings, cache_root):
             _MESHES[key] = build_meshes(case.gearset, settings.size_factor, settings.sector)
         return _MESHES[key]
 
-    return thermal_point(case, op, settings, Cache(cache_root), meshes_fn)
+    with ModelWarnings() as found:
+        res = thermal_point(case, op, settings, Cache(cache_root), meshes_fn)
+    return res, found.found
+
+
+def _take(job_output):
+    res, found = job_output
+    reissue(found)
+    return res
 
 
 def run_thermal_points(case, settings: ChainSettings, cache: Cache, ops, workers: int | None = None,
@@ -151,10 +183,14 @@ def run_thermal_points(case, settings: ChainSettings, cache: Cache, ops, workers
         from dask.distributed import Client, as_completed
 
         client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
-        futures = {client.submit(_chain_job, case, op, settings, root, pure=False): op for op in todo}
-        for fut in as_completed(futures):
-            done[futures[fut]] = fut.result()
-            bar.update(1)
+        try:
+            futures = {client.submit(_chain_job, case, op, settings, root, pure=False): op for op in todo}
+            for fut in as_completed(futures):
+                done[futures[fut]] = _take(fut.result())
+                bar.update(1)
+        finally:
+            if client is not scheduler:  # a client made here is closed here
+                client.close()
     elif n_workers > 1 and root is not None:
         from concurrent.futures import as_completed
 
@@ -163,11 +199,11 @@ def run_thermal_points(case, settings: ChainSettings, cache: Cache, ops, workers
         with process_pool(n_workers) as pool:  # workers die with this process
             futures = {pool.submit(_chain_job, case, op, settings, root): op for op in todo}
             for fut in as_completed(futures):
-                done[futures[fut]] = fut.result()
+                done[futures[fut]] = _take(fut.result())
                 bar.update(1)
     else:
         for op in todo:
-            done[op] = _chain_job(case, op, settings, root)
+            done[op] = _take(_chain_job(case, op, settings, root))
             bar.update(1)
     bar.close()
     return [done[op] for op in ops]
@@ -191,4 +227,7 @@ def _cached(case, op, settings, cache):
     if cache.root is None:
         return None
     key = cache.key("thermal_chain", _inputs(case, op, settings), version=CHAIN_VERSION)
+    if getattr(settings, "model", "plane") == "plane" and \
+            not cache.paths(FIELDS_STAGE, field_key(case, op, settings, cache))[1].exists():
+        return None  # a result cached without its FE fields is computed again
     return cache.load("thermal_chain", key)

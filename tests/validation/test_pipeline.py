@@ -123,3 +123,42 @@ def test_quick_run_on_a_dask_cluster_matches_local_processes(tmp_path, quick_run
     with np.load(quick_run / "data" / "bifurcation_omega_physical.npz") as a, \
             np.load(tmp_path / "data" / "bifurcation_omega_physical.npz") as b:
         assert np.array_equal(a["lle"], b["lle"]) and np.array_equal(a["strobe"], b["strobe"])
+
+
+def test_run_folder_fields_open_in_meshio_with_names_and_units(quick_run):
+    """fields/: VTU per point of interest and one XDMF time series per gear and condition; the
+    names carry their units and the values are what the chain reported (issue 11)."""
+    import meshio
+
+    from planetherm.validation.fields import FIELD_UNITS
+
+    index = json.loads((quick_run / "fields" / "fields.json").read_text())
+    assert index["units"]["temperature_K"] == "K" and index["units"]["von_mises_stress_Pa"] == "Pa"
+    with np.load(quick_run / "data" / "thermal_speed.npz", allow_pickle=False) as d:
+        t_max = {g: d[f"T_{g}_max"] for g in ("sun", "planet", "ring")}
+    for g in ("sun", "planet", "ring"):
+        m = meshio.read(quick_run / "fields" / index["points"]["reference"]["files"][g])
+        assert set(m.point_data) == set(FIELD_UNITS)
+        assert m.point_data["displacement_m"].shape == (len(m.points), 3)
+        t = m.point_data["temperature_K"].astype(float)
+        # reference point = 5000 rpm, the second of the quick profile's speeds (1000, 5000, 20000)
+        assert abs(t.max() - t_max[g][1]) < 1e-3 * t_max[g][1]          # K, float32 storage
+        assert np.allclose(m.point_data["temperature_rise_K"], t - 293.15, atol=1e-3)  # T_ref 20 °C (reference.toml)
+        s = {k: m.point_data[f"stress_{k}_Pa"].astype(float) for k in ("xx", "yy", "xy", "zz")}
+        # von Mises of the plane state with sigma_zz (e.g. Timoshenko & Goodier): labels not swapped
+        vm = np.sqrt(0.5 * ((s["xx"] - s["yy"]) ** 2 + (s["yy"] - s["zz"]) ** 2 + (s["zz"] - s["xx"]) ** 2)
+                     + 3 * s["xy"] ** 2)
+        assert np.allclose(m.point_data["von_mises_stress_Pa"], vm, rtol=1e-4, atol=1e-3 * vm.max())
+        with meshio.xdmf.TimeSeriesReader(quick_run / "fields" / f"{g}_speed_sweep.xdmf") as reader:
+            points, cells = reader.read_points_cells()
+            assert len(points) == len(m.points)
+            times = [reader.read_data(k)[0] for k in range(reader.num_steps)]
+            assert times == [1000.0, 5000.0, 20000.0]   # rpm, the quick profile's speeds
+            _, pd, _ = reader.read_data(2)
+            assert abs(float(pd["temperature_K"].max()) - t_max[g][2]) < 1e-3 * t_max[g][2]
+    text = (quick_run / "report.html").read_text()
+    for stem in ("fe_temperature_maps", "fe_deformed_shapes", "fe_set_temperature"):
+        assert f"figures/{stem}.png" in text
+    assert "Model validity" in text
+    summary = json.loads((quick_run / "data" / "run.json").read_text())["summary"]
+    assert any("max temperature" in line for line in summary)

@@ -74,8 +74,12 @@ def test_collect_and_write(tmp_path):
     meta = json.loads(paths["versions"].read_text())
     assert meta["versions"]["numpy"] and meta["extra"] == {"profile": "quick"}
     assert meta["timestamp_utc"].endswith("Z") and meta["case_source"] == str(case_file.resolve())
-    assert paths["case"].read_text() == case_file.read_text()  # verbatim, comments kept
-    assert sorted(p.name for p in (tmp_path / "run").iterdir()) == ["case.toml", "versions.json"]
+    assert paths["case_source"].read_text() == case_file.read_text()  # verbatim, comments kept
+    from planetherm.case import load_case
+
+    assert load_case(paths["case"]) == load_case(case_file)  # the case as used, by the one writer
+    assert sorted(p.name for p in (tmp_path / "run").iterdir()) == ["case.toml", "case_source.toml",
+                                                                     "versions.json"]
     prov2 = collect(case=make_case())
     assert tomllib.loads(prov2.case_toml)["n_planets"] == 3
     with pytest.raises(InputError):
