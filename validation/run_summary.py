@@ -33,13 +33,12 @@ def summary_lines(case, speed_sweep, torque_sweep, dyn, outdir, model_warnings=(
         k0, kc = float(ref[f"km_cold_{short}"]), float(ref[f"kc_{short}"])
         lines.append(f"  {name:12s} max |dj| {dj:6.2f} µm ({dj_top:.2f}); k_m cold {k0 * 1e-6:6.1f} N/µm, "
                      f"coupled k_c {kc * 1e-6:6.1f} N/µm ({100 * (kc / k0 - 1):+.1f} %)")
-    om = dyn.results.get("omega_original")
-    th = dyn.results.get("omega_thermal")
-    for label, res in (("original", om), ("thermal", th)):
+    for label in ("original", "study", "backlash", "physical"):
+        res = dyn.results.get(f"omega_{label}")
         if res is None:
             continue
         parts = [f"{lab} {lo:.3g}-{hi:.3g}" for lab, lo, hi in regime_intervals(res.values, res.motion)]
-        lines.append(f"  dynamics over Ω, {label:8s}: " + "; ".join(parts[:6]) + (" ..." if len(parts) > 6 else ""))
+        lines.append(f"  dynamics over Ω, {label:8s}: " + "; ".join(parts[:5]) + (" ..." if len(parts) > 5 else ""))
     lines.append(f"  ω_n = {dyn.natural_frequency_rad_per_s:.0f} rad/s")
     if model_warnings:
         lines.append(f"  {len(model_warnings)} model(s) used outside their domain (see the report's summary)")
