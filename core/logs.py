@@ -27,6 +27,20 @@ class _Format(logging.Formatter):
         return msg
 
 
+class _Handler(logging.StreamHandler):
+    """A stream handler that, without a fixed stream, writes to the *current* ``sys.stderr``
+    (which test runners and notebooks replace after the handler is made)."""
+
+    def __init__(self, stream=None):
+        super().__init__(stream if stream is not None else sys.stderr)
+        self._follow = stream is None
+
+    def emit(self, record):
+        if self._follow:
+            self.stream = sys.stderr
+        super().emit(record)
+
+
 def configure(verbosity: int = 0, stream=None) -> logging.Logger:
     """Set up the ``planetherm`` logger for the CLI.
 
@@ -43,12 +57,11 @@ def configure(verbosity: int = 0, stream=None) -> logging.Logger:
     for h in list(logger.handlers):
         if getattr(h, "_planetherm", False):
             logger.removeHandler(h)
-    handler = logging.StreamHandler(sys.stderr if stream is None else stream)
+    handler = _Handler(stream)
     handler._planetherm = True
     handler.setFormatter(_Format("%(message)s"))
     logger.addHandler(handler)
     logger.setLevel(logging.WARNING if verbosity < 0 else logging.DEBUG if verbosity > 0 else logging.INFO)
-    logger.propagate = False
     return logger
 
 
