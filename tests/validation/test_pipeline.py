@@ -162,3 +162,7 @@ def test_run_folder_fields_open_in_meshio_with_names_and_units(quick_run):
     assert "Model validity" in text
     summary = json.loads((quick_run / "data" / "run.json").read_text())["summary"]
     assert any("max temperature" in line for line in summary)
+    from planetherm.case import load_case
+
+    assert load_case(quick_run / "case.toml") == load_case()  # the case as used loads back (reference case)
+    assert (quick_run / "report.html").stat().st_mode & 0o777 == 0o644
