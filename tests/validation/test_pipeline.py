@@ -165,4 +165,9 @@ def test_run_folder_fields_open_in_meshio_with_names_and_units(quick_run):
     from planetherm.case import load_case
 
     assert load_case(quick_run / "case.toml") == load_case()  # the case as used loads back (reference case)
-    assert (quick_run / "report.html").stat().st_mode & 0o777 == 0o644
+    import os
+
+    mask = os.umask(0o022)
+    os.umask(mask)
+    # what open() gives (0644 under the usual umask 022), not mkstemp's 0600
+    assert (quick_run / "report.html").stat().st_mode & 0o777 == 0o666 & ~mask
