@@ -150,6 +150,7 @@ def add_field_section(rep, figs) -> None:
                "loaded flanks.", svg_path=figs["temperature"].with_suffix(".svg"))
     rep.figure(figs["deformed"], "Deformed shape (displacement magnified by the factor in each title; grey: "
                "undeformed outline), coloured by the displacement magnitude (µm). Sun and planet free "
-               "(rigid motion removed), ring outer wall fixed.", svg_path=figs["deformed"].with_suffix(".svg"))
+               "(rigid motion removed); the ring's outer wall held by the housing, which grows with its own "
+               "temperature ([thermal_state]).", svg_path=figs["deformed"].with_suffix(".svg"))
     rep.figure(figs["set"], "The meshed set in mesh position coloured by FE temperature on one scale (°C); "
                "every planet shows the field of the one modelled planet.", svg_path=figs["set"].with_suffix(".svg"))
