@@ -29,6 +29,7 @@ _SPECIAL = {"z_sun": "teeth", "z_planet": "teeth", "z_ring": "teeth (internal, c
             "x_planet": "profile shift coefficient, –", "x_ring": "profile shift coefficient, –",
             "omega_min": "Ω = ω_m/ω_n, –", "omega_max": "Ω = ω_m/ω_n, –", "medium": "'oil', 'air' or 'mist'",
             "name": "text", "title": "text"}
+_COMMENTED = re.compile(r"^#\s*(?P<key>[a-z_][a-z0-9_]*)\s*=")
 _LINE = re.compile(r"^(?P<key>[A-Za-z_][A-Za-z0-9_]*)\s*=\s*(?P<value>[^#]*?)\s*(?P<comment>#.*)?$")
 
 
@@ -53,6 +54,9 @@ def case_template() -> str:
         if stripped.startswith("[") and "]" in stripped:
             section = stripped[1:stripped.index("]")]
             seen.setdefault(section, set())
+        commented = _COMMENTED.match(stripped)
+        if commented and section is not None:  # an optional key the reference leaves unset, documented
+            seen[section].add(commented["key"])
         m = _LINE.match(stripped)
         if m and not raw.startswith("#"):
             key = m["key"]

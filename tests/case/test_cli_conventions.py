@@ -119,13 +119,18 @@ def test_init_writes_every_key_and_loads_to_the_reference(tmp_path, capsys):
     assert load_case(path) == load_case()
     import tomllib
 
-    data = tomllib.loads(path.read_text())
+    import re
+
+    text = path.read_text()
+    data = tomllib.loads(text)
     for f in dataclasses.fields(Case):
         obj = getattr(Case(), f.name)
         if not dataclasses.is_dataclass(obj) or f.name in ("operating_point", "sweeps"):
             continue
         keys = {k: (key.field,) for k, (key, _) in SECTIONS[f.name].lookup().items()}
-        given = {keys[k][0] for k in data[f.name]}
+        # a key is set, or (optional, unset in the reference case) shown as a comment "# key = ..."
+        commented = set(re.findall(r"^#\s*([a-z_0-9]+)\s*=", text, re.M))
+        given = {keys[k][0] for k in list(data[f.name]) + sorted(commented) if k in keys}
         assert given == {g.name for g in dataclasses.fields(obj)}, f.name
     assert "# mm" in path.read_text() and "# °C" in path.read_text()
     with pytest.raises(SystemExit) as exc:  # never overwrites without --force
