@@ -320,6 +320,11 @@ def main(argv=None) -> int:
     except InputError as exc:
         print(f"planetherm: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # output piped into `head` and the like: stop quietly
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except KeyboardInterrupt:
         print("planetherm: interrupted (finished stages are cached; run again to resume)", file=sys.stderr)
         return 130
