@@ -35,7 +35,7 @@ BAD = [
     (["plot-set", "-o", "set.jpg"], "-o/--output", ".png"),
     (["analytic", "--speed", "fast"], "--speed", "'fast'"),
     (["compare", "--size-factor", "-1"], "--size-factor", "> 0"),
-    (["dynamics", "--points", "0"], "--points", ">= 1"),
+    (["dynamics", "--points", "0"], "--points", "from 1"),
     (["run", "--workers", "two"], "--workers", "'two'"),
 ]
 
