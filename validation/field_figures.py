@@ -30,7 +30,13 @@ def _boundary_edges(tri):
 def _outline(ax, xy_mm, tri, **kw):
     from matplotlib.collections import LineCollection
 
-    e = _boundary_edges(tri)
+    # a gear tiled from sector copies has each cut node twice: merge coincident nodes first, so
+    # the cuts do not show as outline
+    _, ident = np.unique(np.round(xy_mm, 3), axis=0, return_inverse=True)  # 1 µm: far below any element
+    e = _boundary_edges(ident.ravel()[tri])
+    first = np.zeros(ident.max() + 1, dtype=np.int64)
+    first[ident.ravel()] = np.arange(len(ident.ravel()))
+    e = first[e]
     ax.add_collection(LineCollection(np.stack([xy_mm[e[:, 0]], xy_mm[e[:, 1]]], axis=1), **kw))
 
 

@@ -13,7 +13,9 @@ Fields at the mesh vertices (plane model, z = 0; the planet is the one modelled 
 ``temperature_K``, ``temperature_rise_K`` (T − the strain-free assembly temperature),
 ``displacement_m`` (3 components, u_z = 0), ``stress_xx_Pa``, ``stress_yy_Pa``, ``stress_xy_Pa``,
 ``stress_zz_Pa``, ``von_mises_stress_Pa`` (vertex averages, :meth:`ThermoelasticSolution.nodal_stress`);
-coordinates in m. Values are stored as float32 (7 significant digits: 2e-5 K at 350 K), enough
+coordinates in m. With the pipeline's one-pitch sector models (cyclic symmetry) the sector's
+fields are turned round to the whole gear (vectors and the in-plane stress tensor rotated with
+it); the nodes on the cuts then appear twice. Values are stored as float32 (7 significant digits: 2e-5 K at 350 K), enough
 for pictures and probes and a quarter of the size of float64 over a sweep.
 
 The thermal chain runs in worker processes and is cached; :class:`FieldSink` is the hook it calls

@@ -163,11 +163,11 @@ def _run(case, outdir, prof, scheduler, workers, case_path, t_start) -> Path:
         with stage("sensitivity at the reference point", log):
             sens = reference_point_sensitivity(case, sens_settings, cache, lambda c, ops: run_thermal_points(
                 c, sens_settings, cache, ops, workers=workers, scheduler=scheduler, desc="sensitivity (FE)"))
-    with stage("figures and report", log):
-        field_figs = field_figures(case, fields["reference"], outdir / "figures")
-        elapsed = time.perf_counter() - t_start
-        report = write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir, elapsed, sensitivity=sens,
-                              maps=maps, model_warnings=validity.messages(), field_figures=field_figs)
+        with stage("figures and report", log):  # inside: the report's models warn once, too
+            field_figs = field_figures(case, fields["reference"], outdir / "figures")
+            elapsed = time.perf_counter() - t_start
+            report = write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir, elapsed, sensitivity=sens,
+                                  maps=maps, model_warnings=validity.messages(), field_figures=field_figs)
     summary = summary_lines(case, speed_sweep, torque_sweep, dyn, outdir, validity.messages())
     write_atomic(outdir / "data" / "run.json", json.dumps(
         {"profile": asdict(prof), "elapsed_s": time.perf_counter() - t_start, "report": report.name,
