@@ -131,8 +131,10 @@ def _run(case, outdir, prof, scheduler, workers, case_path, t_start) -> Path:
                                                           prof.torques_n_m, workers=workers, scheduler=scheduler)
             save_sweep(speed_sweep, outdir / "data" / "thermal_speed.npz")
             save_sweep(torque_sweep, outdir / "data" / "thermal_torque.npz")
+        fields = {"reference": None, "files": [], "missing": []}  # the 3D model writes no fields yet
         with stage("FE fields (VTU, XDMF)", log):
-            fields = write_run_fields(case, prof.chain_settings(), cache, speed_sweep, torque_sweep, outdir)
+            if prof.chain_settings().model == "plane":
+                fields = write_run_fields(case, prof.chain_settings(), cache, speed_sweep, torque_sweep, outdir)
             if fields["missing"]:
                 log.warning("FE fields missing from the cache for %s", ", ".join(fields["missing"]))
 
