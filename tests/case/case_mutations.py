@@ -140,7 +140,9 @@ def mutated_case(r) -> tuple[bytes, list]:
             tag = _retag(k, table[k], tag)
             done.append((tag, f"{sec}.{k} = {table[k]!r}"))
         elif m < 0.55:
-            table[k[:-1] + "x" if len(k) > 3 else k + "x"] = old
+            # a near-miss of the key (never the key itself: "omega_max"[:-1] + "x" is "omega_max")
+            near = (k[:-1] + ("y" if k.endswith("x") else "x")) if len(k) > 3 else k + "x"
+            table[near] = old
             done.append(("bad", f"unknown key near {sec}.{k}"))
         elif m < 0.65:
             suf = next((s for s in ALIASES if k.endswith(s)), None)
