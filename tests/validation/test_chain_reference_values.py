@@ -1,0 +1,383 @@
+"""Reference values for every stage of the thermal chain, from outside the code under test.
+
+Two operating points: the study's reference point (5000 rpm, 100 N·m, the case as shipped) and a
+second one (12 500 rpm, 220 N·m) on a case with an aluminium carrier (α_c = 23e-6 1/K) and a
+cast-iron housing (α_h = 10.5e-6 1/K), so that the carrier and housing terms differ from the
+gears'. Every chain call has an explicit ``size_factor`` so that a change of the default mesh does
+not move these references. The hand calculations live in ``chain_reference.py`` (sources there);
+each tolerance is derived next to its assertion.
+"""
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+import planetherm
+from planetherm import analytic as an
+from planetherm.case import rpm_to_rad_per_s
+from planetherm.geometry import gear_radii, involute
+from planetherm.validation.thermal_chain import ChainSettings, FacetMeanFlux, thermal_chain
+from planetherm.validation.thermal_sweep import build_meshes
+
+import chain_reference as ref
+
+GEARS = ("sun", "planet", "ring")
+SIZE_FACTOR = 3.0   # explicit: the references below must not move with the default mesh
+LOADED = {"sun": {"drive_flank": ("sun", "sun_planet")},
+          "planet": {"drive_flank": ("planet", "sun_planet"), "coast_flank": ("planet", "planet_ring")},
+          "ring": {"drive_flank": ("ring", "planet_ring")}}
+
+
+def _second_case(case):
+    st = dataclasses.replace(case.thermal_state, carrier_expansion_per_k=23.0e-6, housing_expansion_per_k=10.5e-6)
+    op = dataclasses.replace(case.operating_point, sun_speed_rad_per_s=rpm_to_rad_per_s(12500.0), sun_torque_n_m=220.0)
+    return dataclasses.replace(case, thermal_state=st, operating_point=op)
+
+
+@pytest.fixture(scope="module")
+def cases():
+    case = planetherm.load_case()
+    return {"reference": case, "second": _second_case(case)}
+
+
+@pytest.fixture(scope="module")
+def meshes(cases):
+    return build_meshes(cases["reference"].gearset, SIZE_FACTOR)
+
+
+@pytest.fixture(scope="module")
+def chains(cases, meshes):
+    st = ChainSettings(size_factor=SIZE_FACTOR)
+    return {k: thermal_chain(c, c.operating_point, meshes, st) for k, c in cases.items()}
+
+
+def _radii(gs):
+    return {g: gear_radii(gs, g) for g in GEARS}
+
+
+# ---------------------------------------------------------------------------------------------
+# convection
+# ---------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("point", ["reference", "second"])
+@pytest.mark.parametrize("gear", GEARS)
+def test_convection_coefficients_from_textbook_properties(cases, point, gear):
+    # Reference: the correlations with the mist of Incropera's air (Table A.4) and the data
+    # sheet's oil (ASTM D341). Tolerance: first-order propagation of the difference between two
+    # textbook air sources (Incropera's table vs White's Sutherland laws) through each
+    # correlation's property exponents, ×1.25 (chain_reference.property_tolerance; ≈ 0.2–0.3 %).
+    case = cases[point]
+    gs, lub = case.gearset, case.lubricant
+    w_s = case.operating_point.sun_speed_rad_per_s
+    t = lub.inlet_temperature_k
+    p_inc, p_white = ref.mist(lub, t, ref.air_incropera), ref.mist(lub, t, ref.air_white)
+    rad = gear_radii(gs, gear)
+    omega = ref.body_spin(w_s, gs, gear)
+    inner = gs.bore_radius_sun_m if gear == "sun" else gs.bore_radius_planet_m if gear == "planet" else rad.tip_m
+    outer = gs.ring_outer_radius_m if gear == "ring" else rad.tip_m
+    r = np.linspace(inner, outer, 5)
+    # end faces: every radius of these bodies lies below r_c = √(2.5e5 ν/ω) ≥ 0.06 m at 12 500 rpm
+    # except none: the laminar branch applies (checked by hand here, not taken from the code)
+    nu = p_inc[2] / p_inc[0]
+    assert np.all(r < math.sqrt(2.5e5 * nu / omega))
+    h_face = ref.disc_h_laminar(p_inc, omega)
+    tol = ref.property_tolerance("laminar", p_inc, p_white)
+    assert np.allclose(an.case_end_face_htc(case, gear, r, w_s), h_face, rtol=tol, atol=0)
+    # flanks: u = ω r, L = the gear's pitch radius (the case's flank_length_scale)
+    h_flank = ref.flank_h(p_inc, omega * r, rad.pitch_m)
+    tol = ref.property_tolerance("flank", p_inc, p_white)
+    assert np.allclose(an.case_flank_htc(case, gear, r, w_s), h_flank, rtol=tol, atol=0)
+
+
+def test_disc_correlation_branches_with_given_properties():
+    # the laminar/turbulent formulas and the transition radius, fed the same property numbers:
+    # Dorfman (1963) as written in chain_reference, exact to round-off
+    rho, cp, mu, k = 9.5, 1850.0, 1.9e-4, 0.0305
+    fluid = an.FluidProperties("mist", 343.15, rho, mu, cp, k)
+    omega, r = 2000.0, np.array([0.02, 0.06, 0.1])
+    assert an.disc_htc_laminar(omega, fluid) == pytest.approx(ref.disc_h_laminar((rho, cp, mu, k), omega), rel=1e-12)
+    assert np.allclose(an.disc_htc_turbulent(omega, r, fluid), ref.disc_h_turbulent((rho, cp, mu, k), omega, r), rtol=1e-12)
+    r_c = math.sqrt(2.5e5 * (mu / rho) / omega)
+    assert an.disc_transition_radius_m(omega, fluid) == pytest.approx(r_c, rel=1e-12)
+    local = an.end_face_htc(omega, r, fluid, "local")
+    expect = np.where(r < r_c, ref.disc_h_laminar((rho, cp, mu, k), omega), ref.disc_h_turbulent((rho, cp, mu, k), omega, r))
+    assert np.allclose(local, expect, rtol=1e-12)
+    assert an.flank_htc(np.array([5.0]), 0.03, fluid)[0] == pytest.approx(ref.flank_h((rho, cp, mu, k), 5.0, 0.03), rel=1e-12)
+
+
+# ---------------------------------------------------------------------------------------------
+# friction coefficient, friction power, heat input
+# ---------------------------------------------------------------------------------------------
+def _hand_mu(case, mesh, t_oil):
+    gs, lub = case.gearset, case.lubricant
+    radii = _radii(gs)
+    line = ref.Line(gs, mesh, radii)
+    w = ref.carrier_frame_spins(case.operating_point.sun_speed_rad_per_s, gs.z_sun, gs.z_planet, gs.z_ring)
+    rho1, rho2 = line.rho1(line.s_c), line.rho2(line.s_c)
+    v_sum = abs(w[line.g1]) * rho1 + abs(w[line.g2]) * rho2
+    rho_red = rho1 * rho2 / ((rho2 - rho1) if line.internal else (rho1 + rho2))
+    f_n = case.operating_point.sun_torque_n_m / (gs.n_planets * radii["sun"].base_m)
+    # d_1: the reference diameter of the pinion, the smaller gear of the pair (sun; planet in PR)
+    d1 = 2 * radii[line.g1].pitch_m
+    return ref.iso_friction(f_n / gs.face_width_m, v_sum, rho_red, ref.oil_viscosity_pa_s(lub, t_oil),
+                            case.material.surface_roughness_ra_m, d1)
+
+
+@pytest.mark.parametrize("point", ["reference", "second"])
+@pytest.mark.parametrize("mesh", ["sun_planet", "planet_ring"])
+def test_iso_friction_coefficient_by_hand(cases, point, mesh):
+    # ISO/TS 6336-20 by hand at the oil inlet temperature; same formula and inputs: round-off only
+    case = cases[point]
+    st = an.mesh_contact_state(case.gearset, mesh, an.case_materials(case), case.lubricant,
+                               case.operating_point.sun_speed_rad_per_s, case.operating_point.sun_torque_n_m,
+                               oil_temperature_k=case.lubricant.inlet_temperature_k)
+    assert st.friction_coefficient[0] == pytest.approx(_hand_mu(case, mesh, case.lubricant.inlet_temperature_k), rel=1e-9)
+
+
+def _trapezoid_bound(line, f, n_per_segment):
+    """Bound on the trapezoid rule's error over the four pieces A–B–C–D–E with n samples each:
+    Σ (b − a) h²/12 max|f''| (f'' by differences on a fine grid of the piece)."""
+    total = 0.0
+    k = line.knots()
+    for a, b in zip(k[:-1], k[1:]):
+        x = np.linspace(a + 1e-9 * (b - a), b - 1e-9 * (b - a), 2001)
+        d2 = np.abs(np.diff(f(x), 2)) / (x[1] - x[0]) ** 2
+        h = (b - a) / (n_per_segment - 1)
+        total += (b - a) * h ** 2 / 12 * float(np.max(d2))
+    return total
+
+
+@pytest.mark.parametrize("point", ["reference", "second"])
+def test_friction_power_and_heat_input_by_gauss_quadrature(cases, chains, point):
+    # Heat into each gear = γ N P̄_i, P̄_i the Blok part of the mesh's mean friction power
+    # (hand Gauss quadrature over the path, chain_reference.mesh_friction), μ by hand at the
+    # chain's converged contact-oil temperature. The code samples each piece of the path at
+    # 200 points (trapezoid in the arc length): tolerance = that rule's error bound.
+    case, res = cases[point], chains[point]
+    gs = case.gearset
+    radii = _radii(gs)
+    w_s, torque = case.operating_point.sun_speed_rad_per_s, case.operating_point.sun_torque_n_m
+    gamma, n = 0.95, gs.n_planets
+    total = 0.0
+    for mesh in ("sun_planet", "planet_ring"):
+        mu = _hand_mu(case, mesh, res["oil_temperature_k"])
+        p, p1, p2 = ref.mesh_friction(gs, mesh, radii, w_s, torque, mu)
+        total += gamma * n * p
+        # the package's own mean friction power (exact Gauss as well): round-off
+        mats = an.case_materials(case)
+        assert an.mean_friction_power_w(gs, mesh, mats, case.lubricant, w_s, torque,
+                                        oil_temperature_k=res["oil_temperature_k"]) == pytest.approx(p, rel=1e-9)
+        line = ref.Line(gs, mesh, radii)
+        w = ref.carrier_frame_spins(w_s, gs.z_sun, gs.z_planet, gs.z_ring)
+        om1, om2 = abs(w[line.g1]), abs(w[line.g2])
+        f_n = torque / (n * radii["sun"].base_m)
+        integrand = lambda s: mu * line.share(s) * f_n * np.abs(om1 * line.rho1(s) - om2 * line.rho2(s))  # noqa: E731
+        bound = gamma * n * _trapezoid_bound(line, integrand, 200) / line.pb
+        for gear, part in ((line.g1, p1), (line.g2, p2)):
+            got = res[f"heat_rate_{gear}_{mesh}_w"]
+            assert abs(got - gamma * n * part) <= bound + 1e-9 * got, (gear, mesh, got, gamma * n * part, bound)
+    # the whole set's heat input (W): e.g. 3 planets × (SP + PR) at the reference point
+    got = sum(res[f"heat_rate_{g}_{m}_w"] for (g, m) in (("sun", "sun_planet"), ("planet", "sun_planet"),
+                                                          ("planet", "planet_ring"), ("ring", "planet_ring")))
+    assert got == pytest.approx(total, rel=1e-4)
+    # heat entering each FE model per metre of face width = its flanks' share / b (W/m)
+    for g in GEARS:
+        share = sum(res[f"heat_rate_{gg}_{m}_w"] for gg, m in LOADED[g].values())
+        bodies = n if g == "planet" else 1
+        assert res[f"heat_in_{g}_w_per_m"] * gs.face_width_m * bodies == pytest.approx(share, rel=1e-9)
+
+
+# ---------------------------------------------------------------------------------------------
+# bulk temperatures: an FE of the test's own (skfem directly) with hand convection
+# ---------------------------------------------------------------------------------------------
+def _own_heat_solution(case, gear, mesh, res):
+    """-k ΔT + 2h_face(T − T_oil)/b = 0, k ∂T/∂n = q on the loaded flanks, −k ∂T/∂n = h(T − T_oil)
+    on flanks, tips and roots; P1 on the chain's mesh; h by hand (Incropera air mist)."""
+    from skfem import Basis, BilinearForm, ElementTriP1, FacetBasis, LinearForm, asm, solve
+    from skfem.helpers import dot, grad
+
+    gs, lub = case.gearset, case.lubricant
+    w_s, torque = case.operating_point.sun_speed_rad_per_s, case.operating_point.sun_torque_n_m
+    t_oil = lub.inlet_temperature_k
+    props = ref.mist(lub, t_oil, ref.air_incropera)
+    omega = ref.body_spin(w_s, gs, gear)
+    r_p = gear_radii(gs, gear).pitch_m
+    k_steel, b = case.material.conductivity_w_per_m_k, gs.face_width_m
+    h_face = ref.disc_h_laminar(props, omega)        # laminar over the whole body (checked above)
+    e = ElementTriP1()
+    basis = Basis(mesh, e)
+
+    @BilinearForm
+    def body(u, v, w):
+        return k_steel * dot(grad(u), grad(v)) + 2 * h_face / b * u * v
+
+    @LinearForm
+    def body_rhs(v, w):
+        return 2 * h_face / b * t_oil * v
+
+    A = asm(body, basis)
+    f = asm(body_rhs, basis)
+    fb = FacetBasis(mesh, e, facets=np.concatenate([mesh.boundaries[n] for n in ("drive_flank", "coast_flank", "tip", "root")]))
+
+    @BilinearForm
+    def conv(u, v, w):
+        return ref.flank_h(props, omega * np.hypot(w.x[0], w.x[1]), r_p) * u * v
+
+    @LinearForm
+    def conv_rhs(v, w):
+        return ref.flank_h(props, omega * np.hypot(w.x[0], w.x[1]), r_p) * t_oil * v
+
+    A = A + asm(conv, fb)
+    f = f + asm(conv_rhs, fb)
+    # the converged state's flux: μ at the chain's contact-oil temperature (E(T) does not enter q̄)
+    fluxes = an.flank_heat_fluxes(gs, an.case_materials(case), lub, w_s, torque, n_per_segment=200,
+                                  oil_temperature_k=res["oil_temperature_k"])
+    for name, key in LOADED[gear].items():
+        q = FacetMeanFlux(mesh, name, fluxes[key])
+        fq = FacetBasis(mesh, e, facets=mesh.boundaries[name])
+        f = f + asm(LinearForm(lambda v, w: q(w.x) * v), fq)
+    return basis, solve(A, f)
+
+
+@pytest.mark.parametrize("point", ["reference", "second"])
+def test_bulk_temperatures_against_an_independent_fe(cases, meshes, chains, point):
+    # Same mesh and element, so the discretisation is common; the references differ by the
+    # convection coefficients (textbook vs the code's property laws, ≤ the convection test's
+    # bound ε_h ≈ 0.3 %) and by the chain's loop tolerance (0.01 K). With every h scaled by
+    # (1 + ε) the rise scales by no more than 1/(1 + ε) (all heat leaves by convection), so
+    # |ΔT| ≤ ε_h·(T − T_oil) + 0.01 K, plus 0.01 K for the contact-oil temperature lag of μ
+    # (∂ ln μ/∂T = −0.05 ∂ ln η/∂T ≈ 1e-3 1/K → < 1e-4 of the rise).
+    case, res = cases[point], chains[point]
+    lub = case.lubricant
+    p_inc, p_white = ref.mist(lub, lub.inlet_temperature_k, ref.air_incropera), ref.mist(lub, lub.inlet_temperature_k, ref.air_white)
+    eps_h = max(ref.property_tolerance(k, p_inc, p_white) for k in ("flank", "laminar"))
+    t_oil = lub.inlet_temperature_k
+    for gear in GEARS:
+        mesh = meshes[gear]
+        basis, T = _own_heat_solution(case, gear, mesh, res)
+        mids = []
+        for name in LOADED[gear]:
+            nodes = mesh.facets[:, mesh.boundaries[name]]
+            mids.append(0.5 * (T[nodes[0]] + T[nodes[1]]))   # P1: T at a facet midpoint
+        own = float(np.mean(np.concatenate(mids)))
+        got = res[f"T_{gear}_flank_mean"]
+        tol = eps_h * (own - t_oil) + 0.02
+        assert abs(got - own) <= tol, (gear, got, own, tol)
+        assert res[f"T_{gear}_max"] == pytest.approx(float(T.max()), abs=eps_h * (T.max() - t_oil) + 0.02)
+        assert own - t_oil > 1.0  # the comparison is of a real rise, not of the oil temperature
+
+
+# ---------------------------------------------------------------------------------------------
+# flank displacements, Δj, stiffness
+# ---------------------------------------------------------------------------------------------
+def _ring_outer_u(case, res):
+    st = case.thermal_state
+    return st.housing_expansion_per_k * (res["T_housing_k"] - res["T_assembly_k"]) * case.gearset.ring_outer_radius_m
+
+
+@pytest.mark.parametrize("point", ["reference", "second"])
+def test_flank_displacements_from_the_annulus_closed_form(cases, chains, point):
+    # Timoshenko's annulus + the tooth strip + the involute-normal projection, written in
+    # chain_reference, fed with the FE's radial ΔT profile (the chain's dT_profile_*). The code
+    # integrates the piecewise-linear profile by 32-point Gauss over each interval (a kink per
+    # profile node): the difference is that quadrature's, measured ≤ 1e-4 of max|δ_n|; 1e-3
+    # allows for it. The FE's own flank displacement lies within the existing 5 % (external) /
+    # 15 % (held ring) of the FE–analytic comparison.
+    case, res = cases[point], chains[point]
+    gs, mat = case.gearset, case.material
+    for gear in GEARS:
+        rad = gear_radii(gs, gear)
+        rr, dt = res[f"dT_profile_r_{gear}"], res[f"dT_profile_{gear}"]
+        for name in LOADED[gear]:
+            tag = f"{gear}_{name}"
+            r = res[f"flank_r_{tag}"]
+            thick = lambda x, g=gear: involute.tooth_thickness(gs, g, x)  # noqa: E731
+            if gear == "ring":
+                free, *_ = ref.flank_normal_displacement(gs, gear, rad, r, rr, dt, mat.thermal_expansion_per_k,
+                                                         mat.poisson_ratio, thick)
+                held, *_ = ref.flank_normal_displacement(gs, gear, rad, r, rr, dt, mat.thermal_expansion_per_k,
+                                                         mat.poisson_ratio, thick, _ring_outer_u(case, res))
+                scale = np.max(np.abs(held))
+                assert np.max(np.abs(res[f"an_dn_{tag}"] - free)) <= 1e-3 * np.max(np.abs(free))
+                assert np.max(np.abs(res[f"an_held_dn_{tag}"] - held)) <= 1e-3 * scale
+                assert np.max(np.abs(res[f"fe_dn_{tag}"] - held)) <= 0.15 * scale
+            else:
+                own, *_ = ref.flank_normal_displacement(gs, gear, rad, r, rr, dt, mat.thermal_expansion_per_k,
+                                                        mat.poisson_ratio, thick)
+                scale = np.max(np.abs(own))
+                assert np.max(np.abs(res[f"an_dn_{tag}"] - own)) <= 1e-3 * scale
+                assert np.max(np.abs(res[f"fe_dn_{tag}"] - own)) <= 0.05 * scale
+
+
+def _hand_dj_linearised(case, res, mesh, short):
+    """Δj = Δp_b2 − Δs_b1 − Δs_b2 − 2α_w(Δr_b1 + Δr_b2) + 2 sin α_w Δa (external) and
+    Δe_b2 − Δs_b1 + 2α_w(Δr_b2 − Δr_b1) − 2 sin α_w Δa (internal): the differential of ISO 21771's
+    j_bn = p_b − s_b1 − s_b2 + 2(r_b1 + r_b2) inv α_w with cos α_w = (r_b1 + r_b2)/a (d inv α =
+    tan²α dα gives 2 dR inv α − 2 tan α (dR − cos α da) = −2α dR + 2 sin α da). Each gear's hot
+    flank is an involute through the displaced point with the pressure angle kept: Δr_b = r_b u_t/r
+    and s_b = 2r_b(θ ± inv α_r) → Δs_b = 2Δr_b(θ' ± inv α_r) + 2r_b(θ' − θ); Δp_b2 = 2πΔr_b2/z_2 and
+    Δe_b2 = Δp_b2 − Δs_b2 (ring: s_b of its tooth). Δa = α_c ΔT_c a."""
+    gs, mat = case.gearset, case.material
+    radii = _radii(gs)
+    line = ref.Line(gs, mesh, radii)
+    s = res[f"s_{short}"]
+    out = {}
+    for gear, r in ((line.g1, line.r1(s)), (line.g2, line.r2(s))):
+        rad = radii[gear]
+        thick = lambda x, g=gear: involute.tooth_thickness(gs, g, x)  # noqa: E731
+        outer = _ring_outer_u(case, res) if gear == "ring" else None
+        _, u_t, s0, s1 = ref.flank_normal_displacement(gs, gear, rad, r, res[f"dT_profile_r_{gear}"],
+                                                       res[f"dT_profile_{gear}"], mat.thermal_expansion_per_k,
+                                                       mat.poisson_ratio, thick, outer)
+        inv_r = involute.inv(np.arccos(rad.base_m / r))
+        sign = -1.0 if gear == "ring" else 1.0
+        th0, th1 = s0 / (2 * r), s1 / (2 * (r + u_t))
+        drb = rad.base_m * u_t / r
+        out[gear] = (drb, 2 * drb * (th1 + sign * inv_r) + 2 * rad.base_m * (th1 - th0))
+    (drb1, dsb1), (drb2, dsb2) = out[line.g1], out[line.g2]
+    da = case.thermal_state.carrier_expansion_per_k * (res["T_carrier_k"] - res["T_assembly_k"]) * line.a
+    dpb2 = 2 * math.pi * drb2 / line.z2
+    aw = line.alpha_w
+    if line.internal:
+        return (dpb2 - dsb2) - dsb1 + 2 * aw * (drb2 - drb1) - 2 * math.sin(aw) * da, da
+    return dpb2 - dsb1 - dsb2 - 2 * aw * (drb1 + drb2) + 2 * math.sin(aw) * da, da
+
+
+@pytest.mark.parametrize("point", ["reference", "second"])
+def test_backlash_change_from_the_linearised_formula(cases, chains, point):
+    # Reference: the linearised increment by hand from the test's own deformation. Against the
+    # code's linearised Δj: the deformation's quadrature difference (≤ 1e-3 of each term, see
+    # above) → 1e-3 of the largest term. Against the exact Δj: the neglected second-order terms,
+    # O(ε) relative with ε = α ΔT_max ≤ 1e-3 here → 2·ε_max of the largest term.
+    case, res = cases[point], chains[point]
+    eps_max = case.material.thermal_expansion_per_k * max(np.max(np.abs(res[f"dT_profile_{g}"])) for g in GEARS)
+    for mesh, short in (("sun_planet", "sp"), ("planet_ring", "pr")):
+        dj, da = _hand_dj_linearised(case, res, mesh, short)
+        term = max(np.max(np.abs(dj)), 2 * math.sin(case.gearset.pressure_angle_rad) * abs(da))
+        assert np.max(np.abs(res[f"dj_lin_{short}"] - dj)) <= 1e-3 * term, (mesh, res[f"dj_lin_{short}"][:3], dj[:3])
+        assert np.max(np.abs(res[f"dj_{short}"] - dj)) <= 1e-3 * term + 2 * eps_max * term
+
+
+@pytest.mark.parametrize("point", ["reference", "second"])
+def test_mesh_stiffness_against_iso_6336_and_its_temperature_scaling(cases, chains, point):
+    # ISO 6336-1 method B by hand: c_γα·b. The potential-energy model is a different method;
+    # the comparison band is that of tests/analytic/test_stiffness.py (25 %, measured 7 %).
+    # Every compliance of the potential-energy model (bending, shear, axial, fillet, Hertz) is
+    # ∝ 1/E, so the hot mean lies between the cold mean scaled by the smallest and the largest
+    # E(T_i)/E_0 = 1 − k_E (T_i − T_ref) of the two gears (exact bound).
+    case, res = cases[point], chains[point]
+    gs, mat = case.gearset, case.material
+    for mesh, short in (("sun_planet", "sp"), ("planet_ring", "pr")):
+        line = ref.Line(gs, mesh, _radii(gs))
+        eps = (line.s_e - line.s_a) / line.pb
+        iso = ref.iso_6336_mesh_stiffness_n_per_m(line.z1, math.inf if line.internal else line.z2, eps,
+                                                  gs.face_width_m, gs.dedendum_coef)
+        assert res[f"km_cold_{short}"] == pytest.approx(iso, rel=0.25)
+        ratios = [1 - mat.youngs_modulus_temp_coef_per_k * (res[f"T_{g}_flank_mean"] - mat.reference_temperature_k)
+                  for g in (line.g1, line.g2)]
+        k_ratio = res[f"km_hot_{short}"] / res[f"km_cold_{short}"]
+        assert min(ratios) * (1 - 1e-9) <= k_ratio <= max(ratios) * (1 + 1e-9)
+        assert k_ratio < 1 - 1e-3   # the gears are hot: E and k fall
+        # thermal "stiffness" of the study, k_T = F_n/|δ_T| with F_n = T_s/(N r_bs) by hand
+        f_n = case.operating_point.sun_torque_n_m / (gs.n_planets * gear_radii(gs, "sun").base_m)
+        assert res[f"kt_{short}"] == pytest.approx(float(np.mean(f_n / np.abs(res[f"delta_t_{short}"]))), rel=1e-12)
