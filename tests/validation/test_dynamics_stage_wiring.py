@@ -1,0 +1,67 @@
+"""Which quantity of which mesh reaches the thermal systems over a torque sweep.
+
+The Ω-sweep wiring is tested in test_dynamics_stage.py with equal SP and PR data; here every
+table value differs between the meshes and between the two torques, so a swap of meshes, of
+keys (hot vs cold, k_T vs k_m) or of operating points changes a number that is asserted. The
+reference is the hand interpolation at a torque one quarter of the way between the two points.
+"""
+import numpy as np
+import pytest
+
+import planetherm
+from planetherm import analytic as an
+from planetherm.validation.dynamics_stage import ThermalSweepFactory, original_parameters, thermal_tables
+from planetherm.validation.thermal_sweep import ThermalSweep
+
+from test_dynamics_stage import _analytic_point
+
+# (torque point, mesh) → half backlash (m), k_m (N/m), k cos1 (N/m), k_T (N/m), e_T cos1 (m)
+DATA = {(0, "sp"): (40e-6, 5.0e8, 1.0e7, 1.0e9, 1.0e-7), (1, "sp"): (48e-6, 5.4e8, 3.0e7, 3.0e9, 5.0e-7),
+        (0, "pr"): (30e-6, 7.0e8, 2.0e7, 4.0e9, -2.0e-7), (1, "pr"): (34e-6, 7.8e8, 6.0e7, 8.0e9, 2.0e-7)}
+
+
+@pytest.fixture(scope="module")
+def setup():
+    case = planetherm.load_case()
+    base_point = _analytic_point(case, an.case_materials(case), 0.0)
+    pts = []
+    for i in range(2):
+        p = dict(base_point)
+        for sh in ("sp", "pr"):
+            hb, km, kc1, kt, te1 = DATA[(i, sh)]
+            p.update({f"half_backlash_hot_{sh}": hb, f"km_hot_{sh}": km, f"k_hot_cos_{sh}": np.array([kc1]),
+                      f"k_hot_sin_{sh}": np.array([0.0]), f"kt_{sh}": kt, f"te_cos_{sh}": np.array([te1]),
+                      f"te_sin_{sh}": np.array([0.0]),
+                      # the cold keys must not leak into a thermal system: make them distinct
+                      f"half_backlash_cold_{sh}": 1e-3, f"km_cold_{sh}": 1.0e7})
+        pts.append(p)
+    sweep = ThermalSweep("torque", np.array([100.0, 300.0]), tuple(pts))
+    base = original_parameters(case, base_point, 100.0)
+    return case, base, sweep
+
+
+def _interp(sh, j):
+    return 0.75 * DATA[(0, sh)][j] + 0.25 * DATA[(1, sh)][j]
+
+
+@pytest.mark.parametrize("reading", ["study", "backlash", "physical"])
+def test_torque_sweep_hands_each_mesh_its_own_quantities(setup, reading):
+    case, base, sweep = setup
+    torque = 150.0   # a quarter of the way from 100 to 300 N·m
+    p = ThermalSweepFactory(base, "torque", tuple(sweep.x), thermal_tables(sweep), reading).parameters(torque)
+    assert p.sun_torque_n_m == pytest.approx(torque, rel=1e-12)
+    phases = np.linspace(0, 1, 7, endpoint=False)
+    static = case.dynamics.transmission_error_m
+    for sh, mesh in (("sp", p.sun_planet), ("pr", p.planet_ring)):
+        hb, km, kc1, kt, te1 = (_interp(sh, j) for j in range(5))
+        assert mesh.half_backlash_m == pytest.approx(hb, rel=1e-12)
+        k_hot = km + kc1 * np.cos(2 * np.pi * phases)
+        if reading == "study":
+            # series with k_T, sampled at 257 phases and interpolated: ≤ (2π/256)²/8 of the
+            # cosine term's share (≈ 1e-5 relative here)
+            assert np.allclose(mesh.stiffness(phases), 1 / (1 / k_hot + 1 / kt), rtol=2e-5)
+        else:
+            assert np.allclose(mesh.stiffness(phases), k_hot, rtol=1e-12)
+        # physical: the model's TE opens the mesh when positive, e_T closes it → static − e_T
+        te = static - te1 if reading == "physical" else static
+        assert mesh.transmission_error_cos_m[0] == pytest.approx(te, rel=1e-12, abs=1e-18)
