@@ -37,6 +37,13 @@ def duffing(t, y, p, d):
     d[1] = -p[0] * y[1] + y[0] - y[0] ** 3 + p[1] * np.cos(p[2] * t)
 
 
+@ode_function
+def hardening_duffing(t, y, p, d):
+    """x'' + 2ζx' + x + βx³ = F cos ωt; p = (ζ, β, F, ω) (the hysteresis test)."""
+    d[0] = y[1]
+    d[1] = -2.0 * p[0] * y[1] - y[0] - p[1] * y[0] ** 3 + p[2] * np.cos(p[3] * t)
+
+
 @ode_jacobian
 def duffing_jac(t, y, p, J):
     J[0, 0] = 0.0
