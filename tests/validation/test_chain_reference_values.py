@@ -381,3 +381,59 @@ def test_mesh_stiffness_against_iso_6336_and_its_temperature_scaling(cases, chai
         # thermal "stiffness" of the study, k_T = F_n/|δ_T| with F_n = T_s/(N r_bs) by hand
         f_n = case.operating_point.sun_torque_n_m / (gs.n_planets * gear_radii(gs, "sun").base_m)
         assert res[f"kt_{short}"] == pytest.approx(float(np.mean(f_n / np.abs(res[f"delta_t_{short}"]))), rel=1e-12)
+
+
+@pytest.mark.parametrize("point", ["reference", "second"])
+def test_thermal_displacement_in_single_contact_includes_the_carrier(cases, chains, point):
+    # model.md §8: δ_T = δ_n1 + δ_n2 ∓ Δa sin α_w (the carrier's growth Δa = α_c ΔT_c a separates
+    # external gears, closes the internal mesh). Where a single pair carries the load
+    # (φ > ε − 1 on the chain's phase grid, equally spaced from 0), the load-weighted δ_T is that
+    # pair's, at s = s_A + φ p_b. Reference: the test's own flank displacements (tolerance
+    # 1e-3 of the largest term, as above) and α_c of the case's [thermal_state] (23e-6 1/K
+    # for the aluminium carrier of the second point, not the gears' α).
+    case, res = cases[point], chains[point]
+    gs, mat = case.gearset, case.material
+    radii = _radii(gs)
+    for mesh, short in (("sun_planet", "sp"), ("planet_ring", "pr")):
+        line = ref.Line(gs, mesh, radii)
+        phase = np.linspace(0.0, 1.0, len(res[f"delta_t_{short}"]), endpoint=False)
+        eps = (line.s_e - line.s_a) / line.pb
+        single = phase > eps - 1 + 1e-6
+        s = line.s_a + phase[single] * line.pb
+        total = np.zeros_like(s)
+        for gear, r in ((line.g1, line.r1(s)), (line.g2, line.r2(s))):
+            thick = lambda x, g=gear: involute.tooth_thickness(gs, g, x)  # noqa: E731
+            outer = _ring_outer_u(case, res) if gear == "ring" else None
+            dn, *_ = ref.flank_normal_displacement(gs, gear, radii[gear], r, res[f"dT_profile_r_{gear}"],
+                                                   res[f"dT_profile_{gear}"], mat.thermal_expansion_per_k,
+                                                   mat.poisson_ratio, thick, outer)
+            total += dn
+        da = case.thermal_state.carrier_expansion_per_k * (res["T_carrier_k"] - res["T_assembly_k"]) * line.a
+        carrier = (1.0 if line.internal else -1.0) * da * math.sin(line.alpha_w)
+        expect = total + carrier
+        term = max(np.max(np.abs(total)), abs(carrier))
+        assert single.sum() >= 10
+        assert np.max(np.abs(res[f"delta_t_{short}"][single] - expect)) <= 1e-3 * term, (mesh, expect[:3], res[f"delta_t_{short}"][single][:3])
+
+
+def test_backlash_default_carrier_expansion_is_the_planets():
+    # backlash_change's docstring: α_c defaults to the planet material's α. With sun, planet and
+    # ring of different α, uniform ΔT of everything except the carrier default, Δa = α_p ΔT a'
+    case = planetherm.load_case()
+    m = case.material
+    mats = {"sun": dataclasses.replace(m, thermal_expansion_per_k=10e-6),
+            "planet": dataclasses.replace(m, thermal_expansion_per_k=13e-6),
+            "ring": dataclasses.replace(m, thermal_expansion_per_k=16e-6)}
+    for mesh in ("sun_planet", "planet_ring"):
+        bl = an.backlash_change(case.gearset, mesh, mats, {g: 0.0 for g in GEARS}, carrier_delta_t_k=40.0)
+        a = ref.Line(case.gearset, mesh, _radii(case.gearset)).a
+        assert bl.centre_distance_change_m == pytest.approx(13e-6 * 40.0 * a, rel=1e-12)
+        # gears at the assembly temperature, carrier grown: Δj = ±2 sin α_w Δa to first order. The
+        # exact change differs by the second-order term: with dα_w/da = cot α_w/a,
+        # Δj₂/Δj₁ = ½ cot²α_w Δa/a (≈ 2e-3 here); tolerance twice that
+        aw = case.gearset.pressure_angle_rad
+        sign = -1.0 if mesh == "planet_ring" else 1.0
+        da = 13e-6 * 40.0 * a
+        expect = sign * 2 * math.sin(aw) * da
+        assert np.allclose(bl.linearised_m, expect, rtol=1e-9)
+        assert np.allclose(bl.exact_m, expect, rtol=da / a / math.tan(aw) ** 2)
