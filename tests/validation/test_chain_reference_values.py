@@ -24,6 +24,7 @@ import chain_reference as ref
 
 GEARS = ("sun", "planet", "ring")
 SIZE_FACTOR = 3.0   # explicit: the references below must not move with the default mesh
+SETTINGS = ChainSettings(size_factor=SIZE_FACTOR, conversion=0.95, friction="iso_ts_6336_20")
 LOADED = {"sun": {"drive_flank": ("sun", "sun_planet")},
           "planet": {"drive_flank": ("planet", "sun_planet"), "coast_flank": ("planet", "planet_ring")},
           "ring": {"drive_flank": ("ring", "planet_ring")}}
@@ -48,8 +49,7 @@ def meshes(cases):
 
 @pytest.fixture(scope="module")
 def chains(cases, meshes):
-    st = ChainSettings(size_factor=SIZE_FACTOR)
-    return {k: thermal_chain(c, c.operating_point, meshes, st) for k, c in cases.items()}
+    return {k: thermal_chain(c, c.operating_point, meshes, SETTINGS) for k, c in cases.items()}
 
 
 def _radii(gs):
@@ -157,7 +157,13 @@ def test_friction_power_and_heat_input_by_gauss_quadrature(cases, chains, point)
     gs = case.gearset
     radii = _radii(gs)
     w_s, torque = case.operating_point.sun_speed_rad_per_s, case.operating_point.sun_torque_n_m
-    gamma, n = 0.95, gs.n_planets
+    gamma, n = SETTINGS.conversion, gs.n_planets
+    # the contact oil is at the mean flank temperature of the three bodies (thermal_chain's
+    # docstring); at convergence the last iteration's value differs from the final mean by less
+    # than the loop tolerance (0.01 K), and it lies well above the inlet temperature
+    mean_flank = float(np.mean([res[f"T_{g}_flank_mean"] for g in GEARS]))
+    assert abs(res["oil_temperature_k"] - mean_flank) <= SETTINGS.tolerance_k
+    assert res["oil_temperature_k"] > case.lubricant.inlet_temperature_k + 1.0
     total = 0.0
     for mesh in ("sun_planet", "planet_ring"):
         mu = _hand_mu(case, mesh, res["oil_temperature_k"])
