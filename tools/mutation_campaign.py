@@ -7,9 +7,9 @@ is *killed* when the subset fails (or errors, or exceeds the time limit), *survi
 
 Two scores are reported: ``before`` with the tests as on main (the files in ``NEW_TESTS`` left
 out) and ``after`` with every test. The subset per mutant is the tests of its own layer and of
-the layers that consume it (``LAYER_TESTS``), a sample of the suite chosen to keep a campaign
-within ~30 min on 2 shared cores; a mutant the subset misses might still be caught elsewhere,
-so the score is a lower bound.
+the layers that consume it (``LAYER_TESTS``; the end-to-end pipeline tests in ``EXCLUDED`` never
+run), a sample of the suite chosen to keep a campaign within ~30 min on 2 shared cores; a mutant
+the subset misses might still be caught elsewhere, so the score is a lower bound.
 
 Developer command (not part of CI; it edits and restores package files, so run it on a clean
 work tree and do not run other tests of the same tree meanwhile)::
@@ -35,13 +35,16 @@ NEW_TESTS = ("tests/validation/test_chain_reference_values.py", "tests/validatio
              "tests/validation/test_dynamics_stage_wiring.py", "tests/dynamics/test_invariants.py",
              "tests/fem/test_thermoelastic_clamped.py")
 
+# always left out: the end-to-end pipeline runs (~8 min per run on 2 shared cores)
+EXCLUDED = ("tests/validation/test_pipeline.py",)
+
 LAYER_TESTS = {
     "analytic": ("tests/analytic", "tests/validation/test_thermal_chain.py", "tests/validation/test_dynamics_stage.py",
                  "tests/validation/test_chain_reference_values.py"),
     "fem": ("tests/fem", "tests/validation/test_thermal_chain.py", "tests/validation/test_chain_reference_values.py"),
     "dynamics": ("tests/dynamics", "tests/validation/test_dynamics_stage.py",
                  "tests/validation/test_dynamics_stage_wiring.py"),
-    "geometry": ("tests/geometry", "tests/dynamics"),
+    "geometry": ("tests/geometry/test_involute.py", "tests/geometry/test_checks.py", "tests/dynamics"),
     "validation": ("tests/validation",),
 }
 
@@ -133,14 +136,14 @@ def main(argv=None):
             f.write_text(original.replace(old, new, 1))
             tests = LAYER_TESTS[layer]
             main_tests = [t for t in tests if t not in NEW_TESTS]
-            rc_b, t_b = _run(main_tests, NEW_TESTS, a.timeout)
+            rc_b, t_b = _run(main_tests, NEW_TESTS + EXCLUDED, a.timeout)
             killed_before = rc_b != 0
             if killed_before:
                 rc_a, t_a = rc_b, 0.0
             else:   # only the new tests can still kill it
                 new_tests = [t for t in NEW_TESTS if any(t.startswith(x) or x.startswith(t) for x in tests)
                              or t in tests]
-                rc_a, t_a = _run(new_tests, (), a.timeout) if new_tests else (0, 0.0)
+                rc_a, t_a = _run(new_tests, EXCLUDED, a.timeout) if new_tests else (0, 0.0)
             killed_after = rc_a != 0
         finally:
             f.write_text(original)
