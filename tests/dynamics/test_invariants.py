@@ -157,3 +157,45 @@ def test_up_and_down_sweeps_follow_the_two_branches_through_the_fold():
         else:
             assert abs(a_up - roots[0]) <= tol and abs(a_down - roots[0]) <= tol, (w, a_up, a_down, roots)
     assert len(folds) == 2 and bistable >= 3   # the sweep really crosses the hysteresis interval
+
+
+# ---------------------------------------------------------------------------------------------
+# mesh damping reaches the equations of motion
+# ---------------------------------------------------------------------------------------------
+def _velocity_response(params, zd, wd):
+    """Change of d(y')/dτ from rest when the state has only velocities z̄' = zd, w̄_i' = wd."""
+    p = pack_parameters(params)
+    n = params.n_planets
+    y = np.zeros(2 * (n + 1))
+    d0, d1 = np.zeros_like(y), np.zeros_like(y)
+    planetary_rhs(0.0, y, p, d0)
+    y[n + 1], y[n + 2:] = zd, wd
+    planetary_rhs(0.0, y, p, d1)
+    return (d1 - d0)[n + 1:]
+
+
+def test_mesh_damping_forces_in_the_equations_of_motion():
+    # model.md §9: ζ = c/(2 m_e ω_n), ω_n = √(k̄/m_e), k̄ = mean k_sp → dimensionless SP damping
+    # c̄_sp = c/(m_e ω_n) = 2ζ. Planet–ring: c = 2ζ√(k_pr m_p) (dynamics/model.py docstring) →
+    # c̄_pr = 2ζ√(k_pr m_p)/(m_e ω_n). With no backlash (b = 0: f = 0 at δ = 0) only damping
+    # acts at rest: z̄' = v loads every SP mesh with F̄ = c̄_sp v, so (relative coordinates,
+    # z̈ = ẍ_s − 2ẍ_c, ẅ_i = ẍ_pi − ẍ_c) Δz̄'' = −(m_e/m_s) N F̄ − 2(m_e/m_c) N F̄ and
+    # Δw̄_i'' = (m_e/m_p) F̄ − (m_e/m_c) N F̄; z̄' = w̄' = v loads only the PR meshes.
+    zeta = 0.06
+    params = reference_parameters(half_backlash_m=0.0, friction_coefficient=0.0, damping_ratio=zeta,
+                                  sun_planet_stiffness=MeshStiffness.constant(5e8),
+                                  planet_ring_stiffness=MeshStiffness.constant(7e8))
+    n, me = params.n_planets, params.equivalent_mass_kg
+    ms, mp, mc = params.sun_mass_kg, params.planet_mass_kg, params.carrier_mass_kg
+    assert params.reference_stiffness == pytest.approx(5e8, rel=1e-12)
+    v = 0.3
+    f = 2 * zeta * v
+    a = _velocity_response(params, v, 0.0)
+    assert a[0] == pytest.approx(-(me / ms) * n * f - 2 * (me / mc) * n * f, rel=1e-9)
+    assert np.allclose(a[1:], (me / mp) * f - (me / mc) * n * f, rtol=1e-9)
+    c_pr = 2 * zeta * math.sqrt(7e8 * mp) / (me * params.natural_frequency_rad_per_s)
+    f = c_pr * v
+    a = _velocity_response(params, v, v)
+    # PR meshes only: m_p ẍ_pi = −F_r, m_c ẍ_c = +N F_r → ẅ_i = −(m_e/m_p)F̄ − (m_e/m_c)N F̄, z̈ = −2(m_e/m_c)N F̄
+    assert a[0] == pytest.approx(-2 * (me / mc) * n * f, rel=1e-9)
+    assert np.allclose(a[1:], -(me / mp) * f - (me / mc) * n * f, rtol=1e-9)
