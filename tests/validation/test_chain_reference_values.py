@@ -276,9 +276,15 @@ def test_bulk_temperatures_against_an_independent_fe(cases, meshes, chains, poin
 # ---------------------------------------------------------------------------------------------
 # flank displacements, Δj, stiffness
 # ---------------------------------------------------------------------------------------------
+def _alpha(case, which):
+    """α of the carrier or housing: the case's [thermal_state] value, or the gears' α when not
+    given (docs/thermal_state_and_coupling.md: a uniform rise of everything stays a homothety)."""
+    v = getattr(case.thermal_state, f"{which}_expansion_per_k")
+    return case.material.thermal_expansion_per_k if v is None else v
+
+
 def _ring_outer_u(case, res):
-    st = case.thermal_state
-    return st.housing_expansion_per_k * (res["T_housing_k"] - res["T_assembly_k"]) * case.gearset.ring_outer_radius_m
+    return _alpha(case, "housing") * (res["T_housing_k"] - res["T_assembly_k"]) * case.gearset.ring_outer_radius_m
 
 
 @pytest.mark.parametrize("point", ["reference", "second"])
@@ -341,7 +347,7 @@ def _hand_dj_linearised(case, res, mesh, short):
         drb = rad.base_m * u_t / r
         out[gear] = (drb, 2 * drb * (th1 + sign * inv_r) + 2 * rad.base_m * (th1 - th0))
     (drb1, dsb1), (drb2, dsb2) = out[line.g1], out[line.g2]
-    da = case.thermal_state.carrier_expansion_per_k * (res["T_carrier_k"] - res["T_assembly_k"]) * line.a
+    da = _alpha(case, "carrier") * (res["T_carrier_k"] - res["T_assembly_k"]) * line.a
     dpb2 = 2 * math.pi * drb2 / line.z2
     aw = line.alpha_w
     if line.internal:
@@ -414,7 +420,7 @@ def test_thermal_displacement_in_single_contact_includes_the_carrier(cases, chai
                                                    res[f"dT_profile_{gear}"], mat.thermal_expansion_per_k,
                                                    mat.poisson_ratio, thick, outer)
             total += dn
-        da = case.thermal_state.carrier_expansion_per_k * (res["T_carrier_k"] - res["T_assembly_k"]) * line.a
+        da = _alpha(case, "carrier") * (res["T_carrier_k"] - res["T_assembly_k"]) * line.a
         carrier = (1.0 if line.internal else -1.0) * da * math.sin(line.alpha_w)
         expect = total + carrier
         term = max(np.max(np.abs(total)), abs(carrier))

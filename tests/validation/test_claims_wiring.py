@@ -145,6 +145,7 @@ class Diagram:
 @dataclass
 class Stage:
     results: dict
+    omega_rich: float = 1.0
 
 
 OMEGA = np.round(np.linspace(0.2, 2.0, 10), 12)
@@ -215,12 +216,14 @@ def test_breaking_one_dynamics_property_flips_exactly_its_claim(broken):
 def test_dynamics_claims_compare_at_the_thermal_diagram_points():
     # thermal data cover only Ω ≥ 0.8 (points 3..9); the original is chaotic only inside that
     # range, so N4 compares the same Ω points; a chaotic original point outside it → inconclusive
+    # (pipeline_report.dynamics_claims: what a claim needs beyond the covered range is never judged)
     dyn = _stage()
     for rd in READINGS:
         d = dyn.results[f"omega_{rd}"]
         dyn.results[f"omega_{rd}"] = Diagram(d.values[3:], d.motion[3:], d.lle_per_period[3:], d.impact_code[3:])
     v = {r.id: r.verdict for r in dynamics_claims(dyn, "physical")}
-    assert v["N4"] == cl.HOLDS and v["N2"] == cl.HOLDS
+    # N1 needs the whole Ω range: inconclusive; N3's high band (Ω ≥ the median 1.1) is covered
+    assert v == {"N1": cl.INCONCLUSIVE, "N2": cl.HOLDS, "N3": cl.HOLDS, "N4": cl.HOLDS, "N5": cl.HOLDS}
     o = dyn.results["omega_original"]
     lle = o.lle_per_period.copy()
     lle[0] = 0.05
