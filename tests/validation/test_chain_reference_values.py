@@ -76,8 +76,9 @@ def test_convection_coefficients_from_textbook_properties(cases, point, gear):
     inner = gs.bore_radius_sun_m if gear == "sun" else gs.bore_radius_planet_m if gear == "planet" else rad.tip_m
     outer = gs.ring_outer_radius_m if gear == "ring" else rad.tip_m
     r = np.linspace(inner, outer, 5)
-    # end faces: every radius of these bodies lies below r_c = √(2.5e5 ν/ω) ≥ 0.06 m at 12 500 rpm
-    # except none: the laminar branch applies (checked by hand here, not taken from the code)
+    # end faces: every radius of these bodies lies below the transition radius r_c = √(Re_c ν/ω),
+    # Re_c = 2.5e5 (≥ 0.06 m even for the sun at 12 500 rpm), so the laminar branch applies
+    # (checked here by hand, not taken from the code)
     nu = p_inc[2] / p_inc[0]
     assert np.all(r < math.sqrt(2.5e5 * nu / omega))
     h_face = ref.disc_h_laminar(p_inc, omega)
