@@ -155,6 +155,7 @@ def main(argv=None):
         row = dict(index=i, layer=layer, file=path, mutation=what, killed_before=killed_before,
                    killed_after=killed_after, rc_before=rc_b, rc_after=rc_a, seconds=round(t_b + t_a, 1))
         report.append(row)
+        Path(a.output).write_text(json.dumps(dict(partial=True, mutants=report), indent=1))  # survives an interrupt
         print(f"{i:3d} {'K' if killed_before else 's'} {'K' if killed_after else 's'} {t_b + t_a:6.0f}s  {path}: {what}",
               flush=True)
     n = len(report)
