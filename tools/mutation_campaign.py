@@ -121,6 +121,8 @@ def main(argv=None):
     ap.add_argument("--only", type=int, nargs="*", help="mutant numbers (see --list)")
     ap.add_argument("--list", action="store_true")
     ap.add_argument("--timeout", type=float, default=600.0, help="seconds per test run")
+    ap.add_argument("--full", action="store_true",
+                    help="run the whole default suite (less EXCLUDED) for every mutant, not its layer subset")
     ap.add_argument("-o", "--output", default="mutation-report.json")
     a = ap.parse_args(argv)
     if a.list:
@@ -139,7 +141,7 @@ def main(argv=None):
         original = f.read_text()
         try:
             f.write_text(original.replace(old, new, 1))
-            tests = LAYER_TESTS[layer]
+            tests = ("tests",) if a.full else LAYER_TESTS[layer]
             main_tests = [t for t in tests if t not in NEW_TESTS]
             rc_b, t_b = _run(main_tests, NEW_TESTS + EXCLUDED, a.timeout)
             killed_before = rc_b != 0
