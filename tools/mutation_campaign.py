@@ -8,7 +8,7 @@ is *killed* when the subset fails (or errors, or exceeds the time limit), *survi
 Two scores are reported: ``before`` with the tests as on main (the files in ``NEW_TESTS`` left
 out) and ``after`` with every test. The subset per mutant is the tests of its own layer and of
 the layers that consume it (``LAYER_TESTS``; the end-to-end pipeline tests in ``EXCLUDED`` never
-run), a sample of the suite chosen to keep a campaign within ~30 min on 2 shared cores; a mutant
+run), a sample of the suite chosen to keep a campaign short (~6 min on 2 shared cores); a mutant
 the subset misses might still be caught elsewhere, so the score is a lower bound.
 
 Developer command (not part of CI; it edits and restores package files, so run it on a clean
