@@ -133,7 +133,7 @@ def test_up_and_down_sweeps_follow_the_two_branches_through_the_fold():
     folds = [w for w in np.arange(0.9, 1.6, 0.001)
              if _harmonic_balance_amplitudes(w).size != _harmonic_balance_amplitudes(w + 0.001).size]
     fac = IndexSweep(hardening_duffing, (ZETA, BETA, FORCE, 1.0), 3, 0.0, (0.0, 0.0), period_index=3)
-    kw = dict(executor="serial", chunks=1, n_transient=300, n_record=8, n_dense=0, lyapunov=None,
+    kw = dict(executor="serial", chunks=1, n_transient=300, n_record=8, n_dense=1, lyapunov=None,
               rtol=1e-8, atol=1e-10)
     up = bifurcation(fac, omegas, parameter="omega", direction="up", **kw)
     down = bifurcation(fac, omegas, parameter="omega", direction="down", **kw)
