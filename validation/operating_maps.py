@@ -86,18 +86,19 @@ def run_operating_maps(case, base, speeds_rpm, torques_n_m, thermal_points, outd
     from planetherm.validation.progress import progress
 
     speeds = np.asarray([rpm_to_rad_per_s(n) for n in speeds_rpm])
+    n_transient, n_record = min(prof.n_transient, prof.map_transient), min(prof.n_record, prof.map_record)
     g_speeds, g_torques, rows = thermal_grid(speeds, torques_n_m, thermal_points)
     factories = {"original": PlanetaryOperatingFactory(base)}
     factories.update({rd: ThermalMapFactory(base, tuple(g_speeds), tuple(g_torques), rows, rd) for rd in READINGS})
     maps = {}
     for name, fac in factories.items():
         key = cache.key("operating_map", {"factory": repr(fac), "speeds": speeds, "torques": torques_n_m,
-                                          "n_transient": prof.n_transient, "n_record": prof.n_record})
+                                          "n_transient": n_transient, "n_record": n_record})
         ckdir = Path(cache.root) / "maps" / key[:24]
         with progress(total=speeds.size * len(torques_n_m), desc=f"operating map, {name}", unit="cell") as bar:
             m = operating_map(fac, speeds, torques_n_m, executor="dask" if scheduler else "process",
                               workers=workers, scheduler=scheduler, checkpoint_dir=str(ckdir),
-                              n_transient=prof.n_transient, n_record=prof.n_record,
+                              n_transient=n_transient, n_record=n_record,
                               progress=lambda n, total: bar.update(n - bar.n))
         m.save(outdir / "data", stem=f"operating_map_{name}")
         title = "original system" if name == "original" else f"thermal reading: {name}"

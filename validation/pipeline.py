@@ -40,7 +40,8 @@ class RunProfile:
     Dynamics: ``omega_points`` Ω values per bifurcation diagram over the case's Ω range,
     ``torque_points`` torque values, ``n_transient``/``n_record`` mesh periods
     discarded/recorded per point; ``map_speeds`` × ``map_torques`` cells of the operating maps
-    over the case's speed and torque ranges (0: no maps).
+    over the case's speed and torque ranges (0: no maps), each cell with ``map_transient`` and
+    ``map_record`` mesh periods (at most the diagrams' own).
     """
 
     name: str
@@ -51,8 +52,10 @@ class RunProfile:
     torque_points: int = 60
     n_transient: int = 400
     n_record: int = 128
-    map_speeds: int = 16
-    map_torques: int = 6
+    map_speeds: int = 12
+    map_torques: int = 5
+    map_transient: int = 300
+    map_record: int = 100
     model: str = "plane"
 
     def chain_settings(self) -> ChainSettings:
