@@ -12,7 +12,18 @@ from pathlib import Path
 
 import numpy as np
 
-from planetherm.validation.figures import ZERO_C, _plt, save
+from planetherm.validation.figures import ZERO_C, _plt
+
+
+def save(fig, outdir, stem) -> Path:
+    """Write ``stem``.png only and close the figure: an SVG of a million-triangle field would
+    only embed the same raster again, at twice the drawing time. Returns the PNG path."""
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    png = outdir / f"{stem}.png"
+    fig.savefig(png, bbox_inches="tight")
+    _plt().close(fig)
+    return png
 
 __all__ = ["temperature_maps", "deformed_maps", "set_temperature_map", "field_figures",
            "add_field_section", "deformation_scale"]
@@ -153,10 +164,10 @@ def add_field_section(rep, figs) -> None:
              "hottest point of each condition, and one XDMF time series per gear and condition "
              "(open either in ParaView; names and units in fields/fields.json).")
     rep.figure(figs["temperature"], "FE temperature of sun, planet and ring (°C); the heat enters at the "
-               "loaded flanks.", svg_path=figs["temperature"].with_suffix(".svg"))
+               "loaded flanks.")
     rep.figure(figs["deformed"], "Deformed shape (displacement magnified by the factor in each title; grey: "
                "undeformed outline), coloured by the displacement magnitude (µm). Sun and planet free "
                "(rigid motion removed); the ring's outer wall held by the housing, which grows with its own "
-               "temperature ([thermal_state]).", svg_path=figs["deformed"].with_suffix(".svg"))
+               "temperature ([thermal_state]).")
     rep.figure(figs["set"], "The meshed set in mesh position coloured by FE temperature on one scale (°C); "
-               "every planet shows the field of the one modelled planet.", svg_path=figs["set"].with_suffix(".svg"))
+               "every planet shows the field of the one modelled planet.")

@@ -48,12 +48,12 @@ class RunProfile:
     size_factor: float
     speeds_rpm: tuple | None = None
     torques_n_m: tuple | None = None
-    omega_points: int = 240
-    torque_points: int = 60
+    omega_points: int = 200
+    torque_points: int = 40
     n_transient: int = 400
     n_record: int = 128
-    map_speeds: int = 12
-    map_torques: int = 5
+    map_speeds: int = 10
+    map_torques: int = 4
     map_transient: int = 300
     map_record: int = 100
     model: str = "plane"

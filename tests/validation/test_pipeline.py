@@ -28,8 +28,8 @@ def test_every_artifact_exists(quick_run):
         assert (quick_run / "figures" / f"bifurcation_{sweep}.png").is_file()
     pngs = list((quick_run / "figures").glob("*.png"))
     assert len(pngs) >= 14
-    for p in pngs:
-        assert p.with_suffix(".svg").is_file()
+    for p in pngs:  # vector copies of every figure but the raster FE field maps (fe_*)
+        assert p.with_suffix(".svg").is_file() != p.name.startswith("fe_"), p.name
     with np.load(quick_run / "data" / "thermal_speed.npz", allow_pickle=False) as d:
         assert d["x"].size == 3 and np.all(np.isfinite(d["T_sun_pitch"]))
 
