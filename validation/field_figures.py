@@ -25,6 +25,7 @@ def save(fig, outdir, stem) -> Path:
     _plt().close(fig)
     return png
 
+
 __all__ = ["temperature_maps", "deformed_maps", "set_temperature_map", "field_figures",
            "add_field_section", "deformation_scale"]
 
