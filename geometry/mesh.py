@@ -20,21 +20,19 @@ Element size (first-order triangles, Frontal-Delaunay): h_near = ``size_factor``
 The distances are fixed lengths, so halving ``size_factor``
 quarters the element size everywhere → about four times the elements.
 
-gmsh runs headless (General.Terminal = 0), only from the main thread, and is finalized on every
-path when this module initialised it. Geometry is handed to gmsh in millimetres (gmsh's default
-tolerances are absolute) and the nodes are returned in metres.
+The gmsh session, the size fields and reading the mesh back are in :mod:`.gmsh_session`.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 import math
 import numbers
-import threading
 
 import numpy as np
 
 from planetherm.errors import InputError
 
+from .gmsh_session import MM, elements, generate_sized, gmsh_model, read_nodes
 from .profile import PIECES, gear_outline
 
 __all__ = ["gear_mesh", "MeshSizes", "mesh_sizes", "MeshQuality", "mesh_quality",
@@ -43,7 +41,6 @@ __all__ = ["gear_mesh", "MeshSizes", "mesh_sizes", "MeshQuality", "mesh_quality"
 #: Union boundary names of every gear mesh (plus "bore" or "outer").
 BOUNDARY_UNIONS = PIECES
 
-_MM = 1.0e3  # gmsh works in millimetres
 _CIRCLE_SEGMENTS = 96  # minimum elements round the bore / rim at size_factor = 1
 
 
@@ -232,16 +229,7 @@ def _run_gmsh(outline, circle_r, sizes, model_name):
     ``curve_elems`` maps a boundary name (e.g. ``("drive_flank", 3)`` or ``("bore", None)``) to
     an (n, 2) array of node indices of its line elements, in the numbering of ``nodes``.
     """
-    if threading.current_thread() is not threading.main_thread():
-        raise RuntimeError("gear_mesh must be called from the main thread (gmsh is not thread-safe)")
-    import gmsh
-
-    owns = not gmsh.isInitialized()
-    if owns:
-        gmsh.initialize(readConfigFiles=False, interruptible=False)
-    try:
-        gmsh.option.setNumber("General.Terminal", 0)
-        gmsh.model.add(model_name)
+    with gmsh_model(model_name) as gmsh:
         geo = gmsh.model.geo
         names = {}            # curve tag -> (piece, tooth index) as created
         first = last = None
@@ -249,7 +237,7 @@ def _run_gmsh(outline, circle_r, sizes, model_name):
         teeth = outline.teeth
         for tooth in teeth:
             for piece in PIECES:
-                pts = tooth.piece(piece) * _MM
+                pts = tooth.piece(piece) * MM
                 if first is None:
                     first = last = geo.addPoint(pts[0, 0], pts[0, 1], 0.0)
                 tags = [last] + [geo.addPoint(x, y, 0.0) for x, y in pts[1:-1]]
@@ -259,7 +247,7 @@ def _run_gmsh(outline, circle_r, sizes, model_name):
                 names[curve] = (piece, tooth.index)
                 outline_curves.append(curve)
                 last = end
-        rc = circle_r * _MM
+        rc = circle_r * MM
         centre = geo.addPoint(0.0, 0.0, 0.0)
         cpts = [geo.addPoint(rc * math.cos(k * math.pi / 2), rc * math.sin(k * math.pi / 2), 0.0)
                 for k in range(4)]
@@ -272,61 +260,16 @@ def _run_gmsh(outline, circle_r, sizes, model_name):
         loops = [circle_loop, teeth_loop] if outline.internal else [teeth_loop, circle_loop]
         surface = geo.addPlaneSurface(loops)
         geo.synchronize()
-
-        field = gmsh.model.mesh.field
-        dist = field.add("Distance")
-        field.setNumbers(dist, "CurvesList", outline_curves)
-        field.setNumber(dist, "Sampling", 40)
-        thr = field.add("Threshold")
-        field.setNumber(thr, "InField", dist)
-        field.setNumber(thr, "SizeMin", sizes.near_m * _MM)
-        field.setNumber(thr, "SizeMax", sizes.far_m * _MM)
-        field.setNumber(thr, "DistMin", sizes.dist_min_m * _MM)
-        field.setNumber(thr, "DistMax", sizes.dist_max_m * _MM)
         # the bore / rim circle: at least _CIRCLE_SEGMENTS elements round it (area accuracy)
-        cdist = field.add("Distance")
-        field.setNumbers(cdist, "CurvesList", circle_curves)
-        field.setNumber(cdist, "Sampling", 200)
-        cthr = field.add("Threshold")
-        field.setNumber(cthr, "InField", cdist)
-        field.setNumber(cthr, "SizeMin", sizes.circle_m * _MM)
-        field.setNumber(cthr, "SizeMax", sizes.far_m * _MM)
-        field.setNumber(cthr, "DistMin", 0.0)
-        field.setNumber(cthr, "DistMax", 10 * sizes.circle_m * _MM)
-        both = field.add("Min")
-        field.setNumbers(both, "FieldsList", [thr, cthr])
-        field.setAsBackgroundMesh(both)
-        for opt, val in (("Mesh.MeshSizeExtendFromBoundary", 0), ("Mesh.MeshSizeFromPoints", 0),
-                         ("Mesh.MeshSizeFromCurvature", 0), ("Mesh.Algorithm", 6),
-                         ("Mesh.ElementOrder", 1)):
-            gmsh.option.setNumber(opt, val)
-        gmsh.model.mesh.generate(2)
-
-        node_tags, coords, _ = gmsh.model.mesh.getNodes()
-        lookup = np.full(int(node_tags.max()) + 1, -1, dtype=np.int64)
-        lookup[node_tags.astype(np.int64)] = np.arange(node_tags.size)
-        xy = coords.reshape(-1, 3)[:, :2].T / _MM
-        tri = _elements(gmsh, 2, surface, 2, 3, lookup)
+        generate_sized(gmsh, sizes, outline_curves, circle_curves, circle_sampling=200)
+        xy, lookup = read_nodes(gmsh)
+        tri = elements(gmsh, 2, surface, 2, 3, lookup)
         curve_elems = {}
         for curve, key in names.items():
-            lines = _elements(gmsh, 1, curve, 1, 2, lookup)
+            lines = elements(gmsh, 1, curve, 1, 2, lookup)
             curve_elems[key] = (np.vstack((curve_elems[key], lines)) if key in curve_elems
                                 else lines)
         return xy, tri, curve_elems
-    finally:
-        if owns:
-            gmsh.finalize()
-        else:
-            gmsh.model.remove()
-
-
-def _elements(gmsh, dim, tag, gmsh_type, n_nodes, lookup):
-    types, _, nodes = gmsh.model.mesh.getElements(dim, tag)
-    out = [np.asarray(n, dtype=np.int64).reshape(-1, n_nodes) for ty, n in zip(types, nodes)
-           if ty == gmsh_type]
-    if not out:
-        raise RuntimeError(f"gmsh produced no elements of type {gmsh_type} on entity ({dim}, {tag})")
-    return lookup[np.vstack(out)]
 
 
 class FacetLookup:

@@ -22,19 +22,16 @@ Named curve pieces (keys of the returned ``curve_elems``): ``("coast_flank", 0)`
 from __future__ import annotations
 
 import math
-import threading
 
 import numpy as np
 
+from .gmsh_session import MM, elements, generate_sized, gmsh_model, read_nodes
 from .profile import gear_outline
 
 __all__ = ["sector_outline", "run_gmsh_sector", "CUT_START", "CUT_END"]
 
 #: Boundary names of the two cuts: ``CUT_END`` = rotation of ``CUT_START`` by 2π/z.
 CUT_START, CUT_END = "cut_start", "cut_end"
-
-_MM = 1.0e3
-
 
 def _rotate(points, angle):
     c, s = math.cos(angle), math.sin(angle)
@@ -77,26 +74,15 @@ def run_gmsh_sector(pieces, z, circle_r, circle_name, sizes, model_name):
     ``pairs`` is an (m, 2) int array of node indices (image on ``cut_end``, source on
     ``cut_start``); the image nodes are set to the exact rotation of their sources.
     """
-    if threading.current_thread() is not threading.main_thread():
-        raise RuntimeError("gear_mesh must be called from the main thread (gmsh is not thread-safe)")
-    import gmsh
-
-    from .mesh import _elements
-
     names_in_order = ("root_start", "coast_flank", "tip", "drive_flank", "root_end")
     pitch = 2.0 * math.pi / z
-    owns = not gmsh.isInitialized()
-    if owns:
-        gmsh.initialize(readConfigFiles=False, interruptible=False)
-    try:
-        gmsh.option.setNumber("General.Terminal", 0)
-        gmsh.model.add(model_name)
+    with gmsh_model(model_name) as gmsh:
         geo = gmsh.model.geo
         names = {}
         outline_curves = []
         first = last = None
         for name, pts_m in zip(names_in_order, pieces):
-            pts = pts_m * _MM
+            pts = pts_m * MM
             if first is None:
                 first = last = geo.addPoint(pts[0, 0], pts[0, 1], 0.0)
             tags = [last] + [geo.addPoint(x, y, 0.0) for x, y in pts[1:-1]]
@@ -106,7 +92,7 @@ def run_gmsh_sector(pieces, z, circle_r, circle_name, sizes, model_name):
             outline_curves.append(curve)
             last = end
         root_a, root_b = first, last          # outline ends at -π/z and +π/z
-        rc = circle_r * _MM
+        rc = circle_r * MM
         centre = geo.addPoint(0.0, 0.0, 0.0)
         ca = geo.addPoint(rc * math.cos(-math.pi / z), rc * math.sin(-math.pi / z), 0.0)
         cb = geo.addPoint(rc * math.cos(math.pi / z), rc * math.sin(math.pi / z), 0.0)
@@ -122,49 +108,14 @@ def run_gmsh_sector(pieces, z, circle_r, circle_name, sizes, model_name):
         c, s = math.cos(pitch), math.sin(pitch)
         gmsh.model.mesh.setPeriodic(1, [cut_b], [cut_a],
                                     [c, -s, 0, 0, s, c, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1])
-
-        field = gmsh.model.mesh.field
-        dist = field.add("Distance")
-        field.setNumbers(dist, "CurvesList", outline_curves)
-        field.setNumber(dist, "Sampling", 40)
-        thr = field.add("Threshold")
-        field.setNumber(thr, "InField", dist)
-        field.setNumber(thr, "SizeMin", sizes.near_m * _MM)
-        field.setNumber(thr, "SizeMax", sizes.far_m * _MM)
-        field.setNumber(thr, "DistMin", sizes.dist_min_m * _MM)
-        field.setNumber(thr, "DistMax", sizes.dist_max_m * _MM)
-        cdist = field.add("Distance")
-        field.setNumbers(cdist, "CurvesList", [arc])
-        field.setNumber(cdist, "Sampling", max(20, int(200 * 4 / z) + 1))
-        cthr = field.add("Threshold")
-        field.setNumber(cthr, "InField", cdist)
-        field.setNumber(cthr, "SizeMin", sizes.circle_m * _MM)
-        field.setNumber(cthr, "SizeMax", sizes.far_m * _MM)
-        field.setNumber(cthr, "DistMin", 0.0)
-        field.setNumber(cthr, "DistMax", 10 * sizes.circle_m * _MM)
-        both = field.add("Min")
-        field.setNumbers(both, "FieldsList", [thr, cthr])
-        field.setAsBackgroundMesh(both)
-        for opt, val in (("Mesh.MeshSizeExtendFromBoundary", 0), ("Mesh.MeshSizeFromPoints", 0),
-                         ("Mesh.MeshSizeFromCurvature", 0), ("Mesh.Algorithm", 6),
-                         ("Mesh.ElementOrder", 1)):
-            gmsh.option.setNumber(opt, val)
-        gmsh.model.mesh.generate(2)
-
-        node_tags, coords, _ = gmsh.model.mesh.getNodes()
-        lookup = np.full(int(node_tags.max()) + 1, -1, dtype=np.int64)
-        lookup[node_tags.astype(np.int64)] = np.arange(node_tags.size)
-        xy = coords.reshape(-1, 3)[:, :2].T / _MM
-        tri = _elements(gmsh, 2, surface, 2, 3, lookup)
-        curve_elems = {key: _elements(gmsh, 1, curve, 1, 2, lookup) for curve, key in names.items()}
+        # the whole gear's circle Distance field samples 200 points round the circle
+        generate_sized(gmsh, sizes, outline_curves, [arc], circle_sampling=max(20, int(200 * 4 / z) + 1))
+        xy, lookup = read_nodes(gmsh)
+        tri = elements(gmsh, 2, surface, 2, 3, lookup)
+        curve_elems = {key: elements(gmsh, 1, curve, 1, 2, lookup) for curve, key in names.items()}
         _, img_tags, src_tags, _ = gmsh.model.mesh.getPeriodicNodes(1, cut_b)
         pairs = np.column_stack((lookup[np.asarray(img_tags, dtype=np.int64)],
                                  lookup[np.asarray(src_tags, dtype=np.int64)]))
-    finally:
-        if owns:
-            gmsh.finalize()
-        else:
-            gmsh.model.remove()
     # the corner nodes of the cuts are geometry points: pair them too (gmsh lists the curve's
     # own nodes; the end points belong to the point entities)
     pairs = _complete_pairs(xy, curve_elems[("cut_start", None)], curve_elems[("cut_end", None)],
