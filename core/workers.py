@@ -18,7 +18,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 from planetherm.errors import InputError
 
-__all__ = ["process_pool", "folder_lock", "die_with_parent"]
+__all__ = ["process_pool", "run_tasks", "folder_lock", "die_with_parent"]
 
 _PR_SET_PDEATHSIG = 1
 
@@ -51,6 +51,50 @@ def process_pool(max_workers: int) -> ProcessPoolExecutor:
         raise InputError("workers", max_workers, "an integer >= 1")
     return ProcessPoolExecutor(max_workers=max_workers, initializer=die_with_parent,
                                initargs=(os.getpid(),))
+
+
+def run_tasks(fn, tasks, *, executor: str, workers: int, scheduler=None, report=None) -> list:
+    """``[fn(*t) for t in tasks]``, serially, on ``workers`` local processes or on a Dask cluster.
+
+    ``executor`` is "serial", "process" (a :func:`process_pool`) or "dask" (``scheduler`` is an
+    address or a ``dask.distributed.Client``; a client made here is closed here). ``report()``,
+    if given, is called after every serial task and about once a second while workers run, so
+    that progress read from checkpoints on disk stays current.
+    """
+    report = report or (lambda: None)
+    if executor == "serial":
+        results = []
+        for t in tasks:
+            results.append(fn(*t))
+            report()
+        return results
+    if executor == "process":
+        from concurrent.futures import wait
+
+        with process_pool(min(workers, len(tasks))) as pool:
+            futs = [pool.submit(fn, *t) for t in tasks]
+            pending = set(futs)
+            while pending:
+                _, pending = wait(pending, timeout=1.0)
+                report()
+            return [f.result() for f in futs]
+    if executor == "dask":
+        from dask.distributed import Client, wait as dask_wait
+
+        client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
+        try:
+            futs = [client.submit(fn, *t, pure=False) for t in tasks]
+            while not all(f.done() for f in futs):
+                try:
+                    dask_wait(futs, timeout=1.0)
+                except Exception:  # distributed raises its TimeoutError while waiting
+                    pass
+                report()
+            return client.gather(futs)
+        finally:
+            if not isinstance(scheduler, Client):
+                client.close()
+    raise InputError("executor", executor, "'process', 'dask' or 'serial'")
 
 
 @contextlib.contextmanager

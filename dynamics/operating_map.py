@@ -29,7 +29,7 @@ import numpy as np
 from .analysis import IMPACT_STATES
 from .parameters import PlanetaryParameters, with_parameter
 from .response import ForcedSystem, planetary_system
-from planetherm.workers import folder_lock, process_pool
+from planetherm.workers import folder_lock, run_tasks
 
 from .sweep import SweepSettings, _atomic_write_json, _atomic_write_npz, _run_chunk
 
@@ -168,46 +168,15 @@ def _row_task(factory, speeds, iq, torque, settings, ckdir, max_new, fingerprint
 
 def _execute(tasks, executor, workers, scheduler, ckdir, total, progress):
     """Run the torque rows serially, on local processes or on a Dask cluster."""
-    from planetherm.errors import InputError
-
     def report():
         if progress is not None and ckdir:
             progress(sum(1 for n in os.listdir(ckdir) if n.startswith("q")
                          and n.endswith(".json")), total)
 
-    if executor == "serial":
-        results = []
-        for t in tasks:
-            results.append(_row_task(*t))
-            report()
-        return results
-    if executor == "process":
-        from concurrent.futures import wait
-
-        with process_pool(min(workers or os.cpu_count() or 1, len(tasks))) as pool:
-            futs = [pool.submit(_row_task, *t) for t in tasks]
-            pending = set(futs)
-            while pending:
-                _, pending = wait(pending, timeout=1.0)
-                report()
-            return [f.result() for f in futs]
-    if executor == "dask":
-        from dask.distributed import Client, wait as dask_wait
-
-        client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
-        try:
-            futs = [client.submit(_row_task, *t, pure=False) for t in tasks]
-            while not all(f.done() for f in futs):
-                try:
-                    dask_wait(futs, timeout=1.0)
-                except Exception:  # distributed raises its TimeoutError while waiting
-                    pass
-                report()
-            return client.gather(futs)
-        finally:
-            if not isinstance(scheduler, Client):
-                client.close()
-    raise InputError("executor", executor, "'process', 'dask' or 'serial'")
+    if not tasks:
+        return []
+    n = min(workers or os.cpu_count() or 1, len(tasks))
+    return run_tasks(_row_task, tasks, executor=executor, workers=n, scheduler=scheduler, report=report)
 
 
 def operating_map(factory, speeds_rad_per_s, torques_n_m, *, executor="process", workers=None,

@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from planetherm.errors import InputError
-from planetherm.workers import folder_lock, process_pool
+from planetherm.workers import folder_lock, run_tasks
 
 from .analysis import IMPACT_STATES
 from .checkpoints import point_tag, prune_points, read_manifest, read_point, write_manifest, write_point
@@ -338,37 +338,10 @@ def _execute(tasks, executor, workers, scheduler, ckdir, direction, total, progr
 
     if not tasks:
         return []
-    if executor == "serial" or (executor == "process" and (len(tasks) == 1 or workers == 1)):
-        results = []
-        for t in tasks:
-            results.append(_run_chunk(*t))
-            report()
-        return results
-    if executor == "process":
-        from concurrent.futures import wait
-
-        with process_pool(min(workers, len(tasks))) as pool:
-            futs = [pool.submit(_run_chunk, *t) for t in tasks]
-            pending = set(futs)
-            while pending:
-                _, pending = wait(pending, timeout=1.0)
-                report()
-            return [f.result() for f in futs]
-    from dask.distributed import Client, wait as dask_wait
-
-    client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
-    try:
-        futs = [client.submit(_run_chunk, *t, pure=False) for t in tasks]
-        while not all(f.done() for f in futs):
-            try:
-                dask_wait(futs, timeout=1.0)
-            except Exception:  # distributed raises its TimeoutError while waiting
-                pass
-            report()
-        return client.gather(futs)
-    finally:
-        if not isinstance(scheduler, Client):
-            client.close()
+    if executor == "process" and (len(tasks) == 1 or workers == 1):
+        executor = "serial"
+    return run_tasks(_run_chunk, tasks, executor=executor, workers=workers, scheduler=scheduler,
+                     report=report)
 
 
 def _assemble(parameter, values, direction, results, settings, factory, wall):
