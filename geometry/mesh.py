@@ -302,15 +302,10 @@ def _to_skfem(p, t, curve_elems, circle_name, z):
     """skfem MeshTri with unused nodes dropped, triangles counter-clockwise, named facet sets."""
     from skfem import MeshTri
 
-    used, t_new = np.unique(t, return_inverse=True)
-    t_new = t_new.reshape(t.shape).T                      # (3, nt)
-    remap = np.full(p.shape[1], -1, dtype=np.int64)
-    remap[used] = np.arange(used.size)
-    p_new = np.ascontiguousarray(p[:, used])
-    a, b, c = (p_new[:, t_new[k]] for k in range(3))
-    neg = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) < 0
-    t_new[1, neg], t_new[2, neg] = t_new[2, neg].copy(), t_new[1, neg].copy()
-    mesh = MeshTri(p_new, np.ascontiguousarray(t_new))
+    from .mesh_merge import compact
+
+    p_new, t_new, remap = compact(p, t)
+    mesh = MeshTri(p_new, t_new)
 
     lookup = FacetLookup(mesh)
 
