@@ -28,6 +28,7 @@ from planetherm.case import rad_per_s_to_rpm
 from planetherm.validation import figures
 from planetherm.validation import claims
 from planetherm.validation.cache import Cache
+from planetherm.validation.chain_result import from_flat, to_flat
 from planetherm.validation.model3d import PlaneStrainFE
 from planetherm.validation.report_html import Report, docstring_paragraphs
 from planetherm.validation.thermal_chain import LOADED_FLANKS, ChainSettings, thermal_chain
@@ -56,12 +57,17 @@ def _root_to_tip(gear, r, *arrays):
     return (r[order],) + tuple(np.asarray(a)[order] for a in arrays)
 
 
-def deformation_rows(res: dict) -> list[list]:
-    """One table row per loaded flank: FE vs analytic flank-normal thermal displacement."""
+def _flank(res, g, name):
+    return res.gears[g].loaded_flanks[name]
+
+
+def deformation_rows(res) -> list[list]:
+    """One table row per loaded flank of a :class:`ChainResult`: FE vs analytic flank-normal
+    thermal displacement."""
     rows = []
     for g, name in _flanks():
-        tag = f"{g}_{name}"
-        r, fe, an = _root_to_tip(g, res[f"flank_r_{tag}"], res[f"fe_dn_{tag}"], res[f"an_dn_{tag}"])
+        fl = _flank(res, g, name)
+        r, fe, an = _root_to_tip(g, fl.radius_m, fl.fe_normal_displacement_m, fl.analytic_normal_displacement_m)
         diff = an - fe
         scale = np.max(np.abs(fe))
         rise = bool(np.all(np.diff(fe) >= -1e-3 * scale) and np.all(np.diff(an) >= -1e-3 * scale))
@@ -70,7 +76,7 @@ def deformation_rows(res: dict) -> list[list]:
                      100 * np.mean(np.abs(diff)) / scale, "yes" if rise else "no",
                      "yes" if np.all(diff >= 0) else f"no ({100 * np.mean(diff >= 0):.0f} % of points)"])
         if g == "ring":
-            an_fixed = _root_to_tip(g, res[f"flank_r_{tag}"], res[f"an_held_dn_{tag}"])[1]
+            an_fixed = _root_to_tip(g, fl.radius_m, fl.analytic_held_normal_displacement_m)[1]
             d2 = an_fixed - fe
             rows.append(["ring (analytic: held by the housing)", fe.max() * 1e6, an_fixed.max() * 1e6,
                          np.max(np.abs(d2)) * 1e6, np.mean(np.abs(d2)) * 1e6,
@@ -79,12 +85,12 @@ def deformation_rows(res: dict) -> list[list]:
     return rows
 
 
-def deformation_panels(res: dict) -> list[dict]:
+def deformation_panels(res) -> list[dict]:
     """Plot panels (distance from the root along the radius, FE, analytic) for every loaded flank."""
     panels = []
     for g, name in _flanks():
-        tag = f"{g}_{name}"
-        r, fe, an = _root_to_tip(g, res[f"flank_r_{tag}"], res[f"fe_dn_{tag}"], res[f"an_dn_{tag}"])
+        fl = _flank(res, g, name)
+        r, fe, an = _root_to_tip(g, fl.radius_m, fl.fe_normal_displacement_m, fl.analytic_normal_displacement_m)
         panels.append({"title": FLANK_TITLES[(g, name)], "x": np.abs(r - r[0]), "fe": fe, "analytic": an,
                        "xlabel": "radial distance from the start of the involute (mm)"})
     return panels
@@ -92,19 +98,31 @@ def deformation_panels(res: dict) -> list[dict]:
 
 #: Figures of the chain compared between the sector model and the whole gears (``--full``):
 #: scalars, and the maxima of the per-position arrays along the lines of action.
-SECTOR_KEYS = ([f"T_{g}_{w}" for g in ("sun", "planet", "ring") for w in ("pitch", "max", "flank_mean")]
-               + ["T_sun_bore", "T_planet_bore", "T_ring_outer"]
-               + [f"fe_ur_{g}_tip" for g in ("sun", "planet", "ring")]
-               + [f"von_mises_{g}_max_pa" for g in ("sun", "planet", "ring")]
-               + [f"heat_in_{g}_w_per_m" for g in ("sun", "planet", "ring")]
-               + [f"{k}_{m}" for m in ("sp", "pr") for k in ("dj", "kc", "contact_T", "delta_t")])
+def _sector_keys():
+    gears, out = ("sun", "planet", "ring"), []
+    for field in ("pitch_temperature_k", "max_temperature_k", "flank_mean_temperature_k"):
+        out += [(f"{g} {field}", lambda r, g=g, f=field: getattr(r.gears[g], f)) for g in gears]
+    out += [("sun bore_temperature_k", lambda r: r.gears["sun"].bore_temperature_k),
+            ("planet bore_temperature_k", lambda r: r.gears["planet"].bore_temperature_k),
+            ("ring outer_temperature_k", lambda r: r.gears["ring"].outer_temperature_k)]
+    for field in ("tip_radial_displacement_m", "von_mises_max_pa", "heat_in_w_per_m"):
+        out += [(f"{g} {field}", lambda r, g=g, f=field: getattr(r.gears[g], f)) for g in gears]
+    for m in ("sun_planet", "planet_ring"):
+        out += [(f"{m} {field}", lambda r, m=m, f=field: getattr(r.meshes[m], f))
+                for field in ("backlash_change_m", "stiffness_coupled_n_per_m", "contact_temperature_k",
+                              "thermal_displacement_m")]
+    return out
 
 
-def sector_rows(sector: dict, full: dict) -> list[list]:
-    """Rows (figure, sector value, whole-gear value, relative difference) for :data:`SECTOR_KEYS`."""
+SECTOR_KEYS = _sector_keys()
+
+
+def sector_rows(sector, full) -> list[list]:
+    """Rows (figure, sector value, whole-gear value, relative difference) for :data:`SECTOR_KEYS`
+    ((label, getter of a :class:`ChainResult`) pairs)."""
     rows = []
-    for key in SECTOR_KEYS:
-        a, b = np.asarray(sector[key], dtype=float), np.asarray(full[key], dtype=float)
+    for key, get in SECTOR_KEYS:
+        a, b = np.asarray(get(sector), dtype=float), np.asarray(get(full), dtype=float)
         if a.ndim:  # per-position arrays: the largest magnitude and the largest difference
             va, vb = float(a[np.argmax(np.abs(a))]), float(b[np.argmax(np.abs(b))])
             diff = float(np.max(np.abs(a - b)) / max(np.max(np.abs(b)), 1e-300))
@@ -124,40 +142,42 @@ MODEL_HEADERS = ["flank", ("plane stress", "µm"), ("plane strain", "µm"), ("3D
 MODEL_TITLES = {**FLANK_TITLES, ("ring", "drive_flank"): "ring"}
 
 
-def _flank_max(res, tag, key="fe_dn"):
-    """The signed value of largest magnitude along the flank."""
-    v = np.asarray(res[f"{key}_{tag}"])
+def _flank_max(res, g, name, mid_plane=False):
+    """The signed FE flank-normal displacement of largest magnitude along the flank (m)."""
+    fl = _flank(res, g, name)
+    v = np.asarray(fl.fe_mid_plane_normal_displacement_m if mid_plane else fl.fe_normal_displacement_m)
     return float(v[np.argmax(np.abs(v))])
 
 
-def plane_vs_3d(stress: dict, strain: dict, solid: dict) -> dict:
+def plane_vs_3d(stress, strain, solid) -> dict:
     """Relative error (%) of the plane models against the 3D width mean, per loaded flank:
     the largest flank-normal displacement difference over the flank, relative to the 3D maximum
     (all three on the same plane mesh, so the samples coincide)."""
     out = {}
     for g, name in _flanks():
         tag = f"{g}_{name}"
-        ref = solid[f"fe_dn_{tag}"]
+        ref = _flank(solid, g, name).fe_normal_displacement_m
         scale = np.max(np.abs(ref))
-        out[tag] = {m: float(100 * np.max(np.abs(res[f"fe_dn_{tag}"] - ref)) / scale)
+        out[tag] = {m: float(100 * np.max(np.abs(_flank(res, g, name).fe_normal_displacement_m - ref)) / scale)
                     for m, res in (("stress", stress), ("strain", strain))}
     return out
 
 
-def model_rows(stress: dict, strain: dict, solid: dict) -> list[list]:
+def model_rows(stress, strain, solid) -> list[list]:
     """One row per loaded flank: maxima of the flank-normal thermal displacement of the three
     models and the plane models' error against 3D (:func:`plane_vs_3d`)."""
     err = plane_vs_3d(stress, strain, solid)
     rows = []
     for g, name in _flanks():
         tag = f"{g}_{name}"
-        rows.append([MODEL_TITLES[(g, name)], _flank_max(stress, tag) * 1e6, _flank_max(strain, tag) * 1e6,
-                     _flank_max(solid, tag) * 1e6, _flank_max(solid, tag, "fe_dn_mid") * 1e6,
-                     err[tag]["stress"], err[tag]["strain"], solid.get(f"fe3d_seconds_{g}", float("nan"))])
+        seconds = solid.gears[g].fe3d_seconds
+        rows.append([MODEL_TITLES[(g, name)], _flank_max(stress, g, name) * 1e6, _flank_max(strain, g, name) * 1e6,
+                     _flank_max(solid, g, name) * 1e6, _flank_max(solid, g, name, mid_plane=True) * 1e6,
+                     err[tag]["stress"], err[tag]["strain"], float("nan") if seconds is None else seconds])
     return rows
 
 
-def model_temperature_rows(plane: dict, solid: dict, t_oil_k: float) -> list[list]:
+def model_temperature_rows(plane, solid, t_oil_k: float) -> list[list]:
     """Temperatures (°C) of the plane (2.5D) and 3D heat models and their difference as a share
     of the 3D rise above the oil inlet ``t_oil_k``: on the loaded flanks and the pitch circle
     (3D: width means) and the largest anywhere (3D: in the volume, end-face corners included)."""
@@ -165,18 +185,19 @@ def model_temperature_rows(plane: dict, solid: dict, t_oil_k: float) -> list[lis
     for g in ("sun", "planet", "ring"):
         for where, label in (("flank_mean", "loaded flanks"), ("pitch", "pitch circle"),
                              ("max", "largest anywhere")):
-            a, b = plane[f"T_{g}_{where}"], solid[f"T_{g}_{where}"]
+            a, b = plane.gears[g].circle_temperature_k(where), solid.gears[g].circle_temperature_k(where)
             rows.append([g, label, a - 273.15, b - 273.15,
                          100 * (a - b) / (b - t_oil_k) if b != t_oil_k else float("nan")])
     return rows
 
 
-def d1_results(res: dict) -> "claims.ClaimResult":
+def d1_results(res) -> "claims.ClaimResult":
     """Claim D1 on one chain result (ring, analytic against FE, root → tip)."""
-    r = res["flank_r_ring_drive_flank"]
+    ring = _flank(res, "ring", "drive_flank")
+    r = ring.radius_m
     order = np.argsort(-r)  # ring root (large r) → tip
-    return claims.check_d1(np.abs(r[order] - r[order][0]), res["an_dn_ring_drive_flank"][order],
-                           res["fe_dn_ring_drive_flank"][order])
+    return claims.check_d1(np.abs(r[order] - r[order][0]), ring.analytic_normal_displacement_m[order],
+                           ring.fe_normal_displacement_m[order])
 
 
 def model_results(case, op, size_factor: float, layers: int, ring_mounting: str, cache: Cache) -> tuple:
@@ -191,9 +212,9 @@ def model_results(case, op, size_factor: float, layers: int, ring_mounting: str,
 
     stress = thermal_point(case, op, ChainSettings(size_factor=size_factor, sector=False), cache, get)
     strain_settings = ChainSettings(size_factor=size_factor, sector=False)
-    strain = cache.get_or_compute("thermal_chain_plane_strain", _inputs(case, op, strain_settings),
-                                  lambda: thermal_chain(case, op, get(), strain_settings, fe=PlaneStrainFE()),
-                                  version=CHAIN_VERSION)
+    strain = from_flat(cache.get_or_compute(
+        "thermal_chain_plane_strain", _inputs(case, op, strain_settings),
+        lambda: to_flat(thermal_chain(case, op, get(), strain_settings, fe=PlaneStrainFE())), version=CHAIN_VERSION))
     solid = thermal_point(case, op, ChainSettings(size_factor=size_factor, model="3d", layers=layers,
                                                   ring_mounting=ring_mounting, sector=False), cache, get)
     return stress, strain, solid
@@ -222,7 +243,7 @@ def run_compare(case, outdir: Path, size_factor: float = 1.0, cache_dir=None, fu
         s_full = ChainSettings(size_factor=size_factor, sector=False)
         whole = thermal_point(case, op, s_full, cache,
                               lambda: build_meshes(case.gearset, size_factor, sector=False))
-    np.savez(outdir / "compare.npz", **{k: np.asarray(v) for k, v in res.items()})
+    np.savez(outdir / "compare.npz", **{k: np.asarray(v) for k, v in to_flat(res).items()})
     png = figures.deformation_comparison(deformation_panels(res), outdir, "deformation_fe_vs_analytic")
     rep = Report("planetherm — FE against analytic thermal deformation",
                  f"{case.title}; {rad_per_s_to_rpm(op.sun_speed_rad_per_s):.0f} rpm, {op.sun_torque_n_m:.0f} N·m, "
@@ -243,14 +264,14 @@ def run_compare(case, outdir: Path, size_factor: float = 1.0, cache_dir=None, fu
         rep.table(["figure (SI)", "sector", "whole gear", "relative difference"], rows, fmt="{:.6g}")
     rep.section("Temperatures")
     rep.table(["gear", ("pitch circle", "°C"), ("max", "°C"), ("flank mean", "°C")],
-              [[g, res[f"T_{g}_pitch"] - 273.15, res[f"T_{g}_max"] - 273.15, res[f"T_{g}_flank_mean"] - 273.15]
-               for g in ("sun", "planet", "ring")])
+              [[g, gr.pitch_temperature_k - 273.15, gr.max_temperature_k - 273.15, gr.flank_mean_temperature_k - 273.15]
+               for g, gr in res.gears.items()])
     if with_3d:
         sf3 = max(size_factor, 2.0) if size_factor_3d is None else size_factor_3d
         stress, strain, solid = model_results(case, op, sf3, layers, ring_mounting, cache)
         np.savez(outdir / "compare_3d.npz", **{f"{m}:{k}": np.asarray(v) for m, res in
                                                (("stress", stress), ("strain", strain), ("3d", solid))
-                                               for k, v in res.items()})
+                                               for k, v in to_flat(res).items()})
         mount = {"clamped": "clamped in all three directions (fixed support)",
                  "radial": "held radially only (axial and circumferential motion free)"}[ring_mounting]
         rep.section("Plane models against 3D")

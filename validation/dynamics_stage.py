@@ -59,19 +59,20 @@ def _fourier(mean, cos, sin) -> MeshStiffness:
     return MeshStiffness.fourier(float(mean), np.asarray(cos, float), np.asarray(sin, float))
 
 
-def original_parameters(case, point: dict, torque_n_m: float):
-    """Original-system parameters from one thermal-chain result (cold stiffness, cold backlash),
-    with the scales (k̄, b_c) frozen so that a thermal system built from it shares Ω."""
+def original_parameters(case, point, torque_n_m: float):
+    """Original-system parameters from one thermal-chain result (a :class:`ChainResult`: cold
+    stiffness, cold backlash), with the scales (k̄, b_c) frozen so that a thermal system built from
+    it shares Ω."""
+    sp, pr = point.meshes["sun_planet"], point.meshes["planet_ring"]
     d = case.dynamics
     te = ((d.transmission_error_m,), (0.0,))
     p0 = planetary_parameters(
         case.gearset, case.material, sun_torque_n_m=float(torque_n_m), damping_ratio=d.damping_ratio,
         friction_coefficient=d.friction_coefficient, transmission_error_sun_planet=te,
         transmission_error_planet_ring=te,
-        half_backlash_m={"sun_planet": float(point["half_backlash_cold_sp"]),
-                         "planet_ring": float(point["half_backlash_cold_pr"])},
-        sun_planet_stiffness=_fourier(point["km_cold_sp"], point["k_cold_cos_sp"], point["k_cold_sin_sp"]),
-        planet_ring_stiffness=_fourier(point["km_cold_pr"], point["k_cold_cos_pr"], point["k_cold_sin_pr"]))
+        half_backlash_m={"sun_planet": float(sp.half_backlash_cold_m), "planet_ring": float(pr.half_backlash_cold_m)},
+        sun_planet_stiffness=_fourier(sp.stiffness_cold_n_per_m, sp.stiffness_cold_cos_n_per_m, sp.stiffness_cold_sin_n_per_m),
+        planet_ring_stiffness=_fourier(pr.stiffness_cold_n_per_m, pr.stiffness_cold_cos_n_per_m, pr.stiffness_cold_sin_n_per_m))
     return dataclasses.replace(p0, reference_stiffness_n_per_m=p0.reference_stiffness,
                                reference_length_m=p0.reference_length)
 
@@ -151,14 +152,15 @@ class ThermalSweepFactory:
 def thermal_tables(sweep) -> tuple:
     """The interpolation tables of :class:`ThermalSweepFactory` from a thermal sweep."""
     tabs = []
-    for short in ("sp", "pr"):
-        tabs.append((f"half_backlash_{short}", sweep.scalar(f"half_backlash_hot_{short}")[:, None]))
-        tabs.append((f"km_{short}", sweep.scalar(f"km_hot_{short}")[:, None]))
-        tabs.append((f"cos_{short}", sweep.stack(f"k_hot_cos_{short}")))
-        tabs.append((f"sin_{short}", sweep.stack(f"k_hot_sin_{short}")))
-        tabs.append((f"kt_{short}", sweep.scalar(f"kt_{short}")[:, None]))
-        tabs.append((f"te_cos_{short}", sweep.stack(f"te_cos_{short}")))
-        tabs.append((f"te_sin_{short}", sweep.stack(f"te_sin_{short}")))
+    for mesh, short in (("sun_planet", "sp"), ("planet_ring", "pr")):
+        rows = [p.meshes[mesh] for p in sweep.points]
+        tabs.append((f"half_backlash_{short}", np.array([[m.half_backlash_hot_m] for m in rows])))
+        tabs.append((f"km_{short}", np.array([[m.stiffness_hot_n_per_m] for m in rows])))
+        tabs.append((f"cos_{short}", np.vstack([m.stiffness_hot_cos_n_per_m for m in rows])))
+        tabs.append((f"sin_{short}", np.vstack([m.stiffness_hot_sin_n_per_m for m in rows])))
+        tabs.append((f"kt_{short}", np.array([[m.stiffness_thermal_n_per_m] for m in rows])))
+        tabs.append((f"te_cos_{short}", np.vstack([m.te_cos_m for m in rows])))
+        tabs.append((f"te_sin_{short}", np.vstack([m.te_sin_m for m in rows])))
     return tuple((n, tuple(map(tuple, np.asarray(r, float)))) for n, r in tabs)
 
 

@@ -34,17 +34,17 @@ KEY_OUTPUTS = ("max flank temperature (K)", "sun bore temperature (K)", "ring ti
                "SP backlash change at the tip (µm)")
 
 
-def key_outputs(res: dict) -> dict:
+def key_outputs(res) -> dict:
     """The mesh-study quantities from one thermal-chain result (edge units: K, µm)."""
-    r = res["flank_r_ring_drive_flank"]
-    tip = int(np.argmin(r))  # ring teeth point inward: the tip is the smallest radius
-    return {KEY_OUTPUTS[0]: float(np.max(res["flank_T_sun_drive_flank"])),
-            KEY_OUTPUTS[1]: float(res["T_sun_bore"]),
-            KEY_OUTPUTS[2]: float(res["fe_dn_ring_drive_flank"][tip]) * 1e6,
-            KEY_OUTPUTS[3]: float(res["dj_sp"][-1]) * 1e6}
+    ring = res.gears["ring"].loaded_flanks["drive_flank"]
+    tip = int(np.argmin(ring.radius_m))  # ring teeth point inward: the tip is the smallest radius
+    return {KEY_OUTPUTS[0]: float(np.max(res.gears["sun"].drive_flank_temperature_k)),
+            KEY_OUTPUTS[1]: float(res.gears["sun"].bore_temperature_k),
+            KEY_OUTPUTS[2]: float(ring.fe_normal_displacement_m[tip]) * 1e6,
+            KEY_OUTPUTS[3]: float(res.meshes["sun_planet"].backlash_change_m[-1]) * 1e6}
 
 
-def report_figures(res: dict, t_oil_k: float) -> dict:
+def report_figures(res, t_oil_k: float) -> dict:
     """The FE-derived figures the run's report quotes, from one thermal-chain result (SI).
 
     Temperatures enter as rises over the oil inlet ``t_oil_k`` (a GCI relative to kelvin would be
@@ -54,13 +54,13 @@ def report_figures(res: dict, t_oil_k: float) -> dict:
     for g in ("sun", "planet", "ring"):
         wall = "outer" if g == "ring" else "bore"
         for w in ("pitch", "max", "flank_mean", wall):
-            out[f"ΔT {g} {w} (K)"] = float(res[f"T_{g}_{w}"]) - t_oil_k
-        out[f"u_r {g} tip (m)"] = float(res[f"fe_ur_{g}_tip"])
-    for m in ("sp", "pr"):
-        for k in ("dj", "delta_t"):
-            a = np.asarray(res[f"{k}_{m}"])
+            out[f"ΔT {g} {w} (K)"] = float(res.gears[g].circle_temperature_k(w)) - t_oil_k
+        out[f"u_r {g} tip (m)"] = float(res.gears[g].tip_radial_displacement_m)
+    for mesh, m in (("sun_planet", "sp"), ("planet_ring", "pr")):
+        mr = res.meshes[mesh]
+        for k, a in (("dj", mr.backlash_change_m), ("delta_t", mr.thermal_displacement_m)):
             out[f"max |{k}_{m}| (m)"] = float(a[np.argmax(np.abs(a))])
-        out[f"kc_{m} (N/m)"] = float(res[f"kc_{m}"])
+        out[f"kc_{m} (N/m)"] = float(mr.stiffness_coupled_n_per_m)
     return out
 
 

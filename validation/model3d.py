@@ -20,8 +20,8 @@ between which a real housing fit lies.
 
 :func:`thermal_chain_3d` runs :func:`planetherm.validation.thermal_chain.thermal_chain` with this
 model and adds, per loaded flank, the mid-plane flank-normal displacement
-(``fe_dn_mid_<gear>_<flank>``) and the wall-clock time of each gear's 3D solves
-(``fe3d_seconds_<gear>``, heat over all loop iterations plus thermoelasticity).
+(``LoadedFlank.fe_mid_plane_normal_displacement_m``) and, per gear, the wall-clock time of its 3D
+solves (``GearResult.fe3d_seconds``, heat over all loop iterations plus thermoelasticity).
 :class:`PlaneStrainFE` is the plane model with plane strain instead of plane stress.
 """
 from __future__ import annotations
@@ -246,20 +246,28 @@ class PlaneStrainFE:
         return fem.solve_thermoelastic(mesh, temperature, material, fixed=fixed, plane="strain", **kwargs)
 
 
-def thermal_chain_3d(case, op, meshes: dict, settings) -> dict:
+def thermal_chain_3d(case, op, meshes: dict, settings, fields=None):
     """The thermal chain with :class:`Extruded3D` (``settings.layers``, ``settings.ring_mounting``)
-    on the plane ``meshes``; the result keys of the plane chain plus the mid-plane flank
-    displacements and the 3D solve times (module notes)."""
-    from planetherm.validation.thermal_chain import LOADED_FLANKS, flank_samples, thermal_chain
+    on the plane ``meshes``: the plane chain's :class:`~planetherm.validation.chain_result.ChainResult`
+    with, per gear, the 3D solve time and node count and, per loaded flank, the mid-plane
+    flank-normal displacement (module notes). ``fields`` as in the plane chain; it receives the
+    3D solutions (:mod:`planetherm.validation.fields` writes them as 3D fields)."""
+    import dataclasses
+
+    from planetherm.validation.thermal_chain import flank_samples, thermal_chain
 
     model = Extruded3D(case.gearset.face_width_m, settings.layers, ring_mounting=settings.ring_mounting)
-    res = thermal_chain(case, op, meshes, settings, fe=model)
+    res = thermal_chain(case, op, meshes, settings, fe=model, fields=fields)
+    gears = {}
     for g, mesh in meshes.items():
         view = model.elastic[id(mesh)]
-        res[f"fe3d_seconds_{g}"] = model.heat_seconds[id(mesh)] + view.seconds
-        res[f"fe3d_nodes_{g}"] = float(model.mesh(mesh).p.shape[1])
-        for name in LOADED_FLANKS[g]:
+        gr = res.gears[g]
+        loaded = {}
+        for name, flank in gr.loaded_flanks.items():
             pts, normals, r = flank_samples(mesh, name)
-            keep = np.isin(r, res[f"flank_r_{g}_{name}"])
-            res[f"fe_dn_mid_{g}_{name}"] = view.normal_displacement(pts[:, keep], normals[:, keep], mid_plane=True)
-    return res
+            keep = np.isin(r, flank.radius_m)
+            loaded[name] = dataclasses.replace(flank, fe_mid_plane_normal_displacement_m=view.normal_displacement(
+                pts[:, keep], normals[:, keep], mid_plane=True))
+        gears[g] = dataclasses.replace(gr, loaded_flanks=loaded, fe3d_nodes=int(model.mesh(mesh).p.shape[1]),
+                                       fe3d_seconds=model.heat_seconds[id(mesh)] + view.seconds)
+    return dataclasses.replace(res, gears=gears)

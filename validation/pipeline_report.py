@@ -35,8 +35,13 @@ B1_TOLERANCE = {"SP": 0.25, "PR": 0.10}   # fraction of the path of contact A–
 LLE_CHAOS_PER_PERIOD = 0.01
 
 
+def _temperature(g, where):
+    """Getter of a gear's temperature at a named circle (K) for :meth:`ThermalSweep.scalar`."""
+    return lambda r: r.gears[g].circle_temperature_k(where)
+
+
 def _temperature_series(sweep):
-    return {f"{g} {w}": sweep.scalar(f"T_{g}_{w}") for g, ws in LOCATIONS.items() for w in ws}
+    return {f"{g} {w}": sweep.scalar(_temperature(g, w)) for g, ws in LOCATIONS.items() for w in ws}
 
 
 def _reference_point(speed_sweep, case):
@@ -45,7 +50,7 @@ def _reference_point(speed_sweep, case):
 
 
 def _dj_max(sweep, short):
-    return np.max(np.abs(sweep.stack(f"dj_{short}")), axis=1)
+    return np.max(np.abs(sweep.stack(lambda r: r.mesh(short).backlash_change_m)), axis=1)
 
 
 def _impacts(res, mesh_index):
@@ -56,9 +61,12 @@ def _worst_impacts(res):
     return [IMPACT_NAMES[max(int(a), int(b))] for a, b in res.impact_code]
 
 
-def _stiffness_key(reading: str) -> str:
-    """The stiffness a reading hands to the dynamics: the study's coupled k_c, else k_m(E(T))."""
-    return "kc" if reading == "study" else "km_hot"
+def _stiffness(reading: str, short: str):
+    """Getter of the stiffness a reading hands to the dynamics (N/m): the study's coupled k_c,
+    else k_m(E(T)), of mesh ``short`` ("sp", "pr")."""
+    if reading == "study":
+        return lambda r: r.mesh(short).stiffness_coupled_n_per_m
+    return lambda r: r.mesh(short).stiffness_hot_n_per_m
 
 
 def evaluate_claims(case, speed_sweep, torque_sweep, dyn, reading: str = "study") -> list:
@@ -73,21 +81,22 @@ def evaluate_claims(case, speed_sweep, torque_sweep, dyn, reading: str = "study"
         series = []
         for g in ("sun", "planet", "ring"):
             w = LOCATIONS[g][loc_i]
-            series.append(np.concatenate([speed_sweep.scalar(f"T_{g}_{w}"), torque_sweep.scalar(f"T_{g}_{w}")]))
+            series.append(np.concatenate([speed_sweep.scalar(_temperature(g, w)), torque_sweep.scalar(_temperature(g, w))]))
         temps[name] = tuple(series)
     out.append(cl.check_t1(temps))
     out.append(cl.check_t2(n_rpm, {k.replace(" ", "_"): v for k, v in _temperature_series(speed_sweep).items()}))
     out.append(cl.check_t3(torque, {k.replace(" ", "_"): v for k, v in _temperature_series(torque_sweep).items()}))
     ref, _ = _reference_point(speed_sweep, case)
-    r = ref["flank_r_ring_drive_flank"]
+    ring = ref.gears["ring"].loaded_flanks["drive_flank"]
+    r = ring.radius_m
     order = np.argsort(-r)  # ring root (large r) → tip
     # D1 as the study made it: its free-ring analytic model against the FE (outer wall held)
-    out.append(cl.check_d1(np.abs(r[order] - r[order][0]), ref["an_dn_ring_drive_flank"][order],
-                           ref["fe_dn_ring_drive_flank"][order]))
+    out.append(cl.check_d1(np.abs(r[order] - r[order][0]), ring.analytic_normal_displacement_m[order],
+                           ring.fe_normal_displacement_m[order]))
     profiles, expected, tol = {}, {}, {}
     for mesh, short, key in (("sun_planet", "sp", "SP"), ("planet_ring", "pr", "PR")):
         g = mesh_geometry(case.gearset, mesh)
-        profiles[key] = (ref[f"s_{short}"], np.abs(ref[f"dj_{short}"]))
+        profiles[key] = (ref.meshes[mesh].position_m, np.abs(ref.meshes[mesh].backlash_change_m))
         expected[key] = g.s_e_m
         tol[key] = B1_TOLERANCE[key] * (g.s_e_m - g.s_a_m)
     out.append(cl.check_b1(profiles, expected, tol))
@@ -95,11 +104,11 @@ def evaluate_claims(case, speed_sweep, torque_sweep, dyn, reading: str = "study"
                             "torque": (_dj_max(torque_sweep, "sp"), _dj_max(torque_sweep, "pr"))}))
     out.append(cl.check_b3(n_rpm, {"SP": _dj_max(speed_sweep, "sp"), "PR": _dj_max(speed_sweep, "pr")},
                            torque, {"SP": _dj_max(torque_sweep, "sp"), "PR": _dj_max(torque_sweep, "pr")}))
-    k = _stiffness_key(reading)
-    out.append(cl.check_k1({"speed": (speed_sweep.scalar(f"{k}_sp"), speed_sweep.scalar(f"{k}_pr")),
-                            "torque": (torque_sweep.scalar(f"{k}_sp"), torque_sweep.scalar(f"{k}_pr"))}))
-    out.append(cl.check_k2(n_rpm, {"SP": speed_sweep.scalar(f"{k}_sp"), "PR": speed_sweep.scalar(f"{k}_pr")},
-                           torque, {"SP": torque_sweep.scalar(f"{k}_sp"), "PR": torque_sweep.scalar(f"{k}_pr")}))
+    k_sp, k_pr = _stiffness(reading, "sp"), _stiffness(reading, "pr")
+    out.append(cl.check_k1({"speed": (speed_sweep.scalar(k_sp), speed_sweep.scalar(k_pr)),
+                            "torque": (torque_sweep.scalar(k_sp), torque_sweep.scalar(k_pr))}))
+    out.append(cl.check_k2(n_rpm, {"SP": speed_sweep.scalar(k_sp), "PR": speed_sweep.scalar(k_pr)},
+                           torque, {"SP": torque_sweep.scalar(k_sp), "PR": torque_sweep.scalar(k_pr)}))
     if dyn is not None:
         out += dynamics_claims(dyn, reading)
     return cl.complete(out, "no dynamics results given")
@@ -208,33 +217,37 @@ def _figures(case, speed_sweep, torque_sweep, dyn, figdir) -> dict:
         f"Temperatures at {rad_per_s_to_rpm(case.sweeps.torque_speed_rad_per_s):.0f} rpm (Fig. 5)",
         figdir, "temperature_vs_torque")
     ref, w_ref = _reference_point(speed_sweep, case)
+    sp, pr = ref.meshes["sun_planet"], ref.meshes["planet_ring"]
     f["loa"] = figures.profiles_along_loa([
-        {"x": ref["s_sp"], "ys": {"sun–planet": ref["flash_sp"]}, "ylabel": "flash temperature (K)"},
-        {"x": ref["s_pr"], "ys": {"planet–ring": ref["flash_pr"]}, "ylabel": "flash temperature (K)"},
-        {"x": ref["s_sp"], "ys": {"SP contact": ref["contact_T_sp"] - ZERO_C, "SP bulk": ref["bulk_T_sp"] - ZERO_C},
-         "ylabel": "temperature (°C)"},
-        {"x": ref["s_pr"], "ys": {"PR contact": ref["contact_T_pr"] - ZERO_C, "PR bulk": ref["bulk_T_pr"] - ZERO_C},
-         "ylabel": "temperature (°C)"},
-        {"x": ref["s_sp"], "ys": {"sun–planet": ref["pressure_sp"]}, "ylabel": "peak Hertz pressure (MPa)",
+        {"x": sp.position_m, "ys": {"sun–planet": sp.flash_temperature_k}, "ylabel": "flash temperature (K)"},
+        {"x": pr.position_m, "ys": {"planet–ring": pr.flash_temperature_k}, "ylabel": "flash temperature (K)"},
+        {"x": sp.position_m, "ys": {"SP contact": sp.contact_temperature_k - ZERO_C,
+                                    "SP bulk": sp.bulk_temperature_k - ZERO_C}, "ylabel": "temperature (°C)"},
+        {"x": pr.position_m, "ys": {"PR contact": pr.contact_temperature_k - ZERO_C,
+                                    "PR bulk": pr.bulk_temperature_k - ZERO_C}, "ylabel": "temperature (°C)"},
+        {"x": sp.position_m, "ys": {"sun–planet": sp.peak_pressure_pa}, "ylabel": "peak Hertz pressure (MPa)",
          "scale": 1e-6},
-        {"x": ref["s_pr"], "ys": {"planet–ring": ref["pressure_pr"]}, "ylabel": "peak Hertz pressure (MPa)",
+        {"x": pr.position_m, "ys": {"planet–ring": pr.peak_pressure_pa}, "ylabel": "peak Hertz pressure (MPa)",
          "scale": 1e-6},
     ], figdir, "loa_profiles", title=f"Along the line of action at {rad_per_s_to_rpm(w_ref):.0f} rpm, "
                                      f"{case.sweeps.speed_torque_n_m:.0f} N·m")
     f["deformation"] = figures.deformation_comparison(deformation_panels(ref), figdir, "deformation_fe_vs_analytic",
                                                       title="Thermal deformation along the meshing line (Fig. 7)")
     for short, mesh in (("sp", "sun–planet"), ("pr", "planet–ring")):
-        s = speed_sweep.points[0][f"s_{short}"] * 1e3
-        f[f"dj_speed_{short}"] = figures.contour_map(s, n_rpm, speed_sweep.stack(f"dj_{short}"),
+        s = speed_sweep.points[0].mesh(short).position_m * 1e3
+        dj = lambda r: r.mesh(short).backlash_change_m  # noqa: E731
+        f[f"dj_speed_{short}"] = figures.contour_map(s, n_rpm, speed_sweep.stack(dj),
                                                      "s along the line of action (mm)", "sun speed (rpm)",
                                                      "Δj (µm)", f"Backlash change, {mesh} (Fig. 8)", figdir,
                                                      f"backlash_speed_{short}", scale=1e6)
-        f[f"dj_torque_{short}"] = figures.contour_map(s, torque, torque_sweep.stack(f"dj_{short}"),
+        f[f"dj_torque_{short}"] = figures.contour_map(s, torque, torque_sweep.stack(dj),
                                                       "s along the line of action (mm)", "sun torque (N·m)",
                                                       "Δj (µm)", f"Backlash change, {mesh} (Fig. 9)", figdir,
                                                       f"backlash_torque_{short}", scale=1e6)
-    series = lambda sw: {"coupled k_c, SP": sw.scalar("kc_sp"), "coupled k_c, PR": sw.scalar("kc_pr"),  # noqa: E731
-                         "mesh k_m(E(T)), SP": sw.scalar("km_hot_sp"), "mesh k_m(E(T)), PR": sw.scalar("km_hot_pr")}
+    series = lambda sw: {"coupled k_c, SP": sw.scalar(_stiffness("study", "sp")),  # noqa: E731
+                         "coupled k_c, PR": sw.scalar(_stiffness("study", "pr")),
+                         "mesh k_m(E(T)), SP": sw.scalar(_stiffness("backlash", "sp")),
+                         "mesh k_m(E(T)), PR": sw.scalar(_stiffness("backlash", "pr"))}
     f["k_speed"] = figures.stiffness_trends(n_rpm, series(speed_sweep), "sun speed (rpm)",
                                             "Coupled mesh stiffness (Fig. 10)", figdir, "stiffness_vs_speed")
     f["k_torque"] = figures.stiffness_trends(torque, series(torque_sweep), "sun torque (N·m)",
@@ -321,8 +334,9 @@ def _labelled_points(speed_sweep, torque_sweep):
 def _split_rows(speed_sweep, torque_sweep):
     rows = []
     for lab, p in _labelled_points(speed_sweep, torque_sweep):
-        i = len(p["s_sp"]) // 2
-        rows.append([lab] + [p[f"{k}_{sh}"][i] * 1e6 for sh in ("sp", "pr") for k in ("dj", "dj_preheat", "dj_operating")])
+        i = len(p.meshes["sun_planet"].position_m) // 2
+        rows.append([lab] + [v[i] * 1e6 for m in (p.meshes["sun_planet"], p.meshes["planet_ring"])
+                             for v in (m.backlash_change_m, m.backlash_change_preheat_m, m.backlash_change_operating_m)])
     return rows
 
 
@@ -400,14 +414,15 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
         ["medium, oil inlet (°C)", f"{case.lubricant.medium} ({100 * case.lubricant.oil_volume_fraction:g} % oil), "
                                    f"{case.lubricant.inlet_temperature_k - ZERO_C:.0f}"],
         ["largest heat-balance imbalance of the FE runs",
-         f"{max(max(p[f'heat_imbalance_{g}'] for g in ('sun', 'planet', 'ring')) for sw in (speed_sweep, torque_sweep) for p in sw.points):.2e}"],
-        ["analytic–FE iterations (max)", f"{int(max(speed_sweep.scalar('iterations').max(), torque_sweep.scalar('iterations').max()))}"],
+         f"{max(gr.heat_imbalance for sw in (speed_sweep, torque_sweep) for p in sw.points for gr in p.gears.values()):.2e}"],
+        ["analytic–FE iterations (max)", f"{max(p.iterations for sw in (speed_sweep, torque_sweep) for p in sw.points)}"],
         ["natural frequency ω_n (rad/s), Ω covered by thermal data",
          f"{dyn.natural_frequency_rad_per_s:.0f}, {dyn.omega_covered[0]:.3f}–{dyn.omega_covered[1]:.3f}"],
         ["Ω mapping of the thermal diagrams", _mapping_text(dyn)],
         ["torque sweeps at Ω", f"{dyn.omega_torque_sweep:.4f} (condition 2's speed) and {dyn.omega_rich:.4f} "
                                "(largest LLE of the original diagram inside the thermal data)"],
-        ["carrier / housing temperature (°C)", f"{ref['T_carrier_k'] - ZERO_C:.1f} / {ref['T_housing_k'] - ZERO_C:.1f}"
+        ["carrier / housing temperature (°C)", f"{ref.reference.carrier_temperature_k - ZERO_C:.1f} / "
+                                               f"{ref.reference.housing_temperature_k - ZERO_C:.1f}"
                                                " at the reference point"],
         *_mesh_rows(case, prof, outdir),
     ], caption="Run summary")
@@ -420,10 +435,10 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
                "and the bore (ring: outer wall) mean, against sun speed.", svg_path=fig["t_speed"].with_suffix(".svg"))
     rep.figure(fig["t_torque"], "The same against sun torque.", svg_path=fig["t_torque"].with_suffix(".svg"))
     headers = ["sun speed (rpm)"] + [(f"{g} {w}", "°C") for g, ws in LOCATIONS.items() for w in ws]
-    rows = [[n] + [speed_sweep.scalar(f"T_{g}_{w}")[i] - ZERO_C for g, ws in LOCATIONS.items() for w in ws]
+    rows = [[n] + [speed_sweep.scalar(_temperature(g, w))[i] - ZERO_C for g, ws in LOCATIONS.items() for w in ws]
             for i, n in enumerate(n_rpm)]
     rep.table(headers, rows, caption=f"Temperatures, condition 1 ({case.sweeps.speed_torque_n_m:.0f} N·m)", fmt="{:.2f}")
-    rows = [[t] + [torque_sweep.scalar(f"T_{g}_{w}")[i] - ZERO_C for g, ws in LOCATIONS.items() for w in ws]
+    rows = [[t] + [torque_sweep.scalar(_temperature(g, w))[i] - ZERO_C for g, ws in LOCATIONS.items() for w in ws]
             for i, t in enumerate(torque_sweep.x)]
     rep.table(["sun torque (N·m)"] + headers[1:], rows, caption="Temperatures, condition 2", fmt="{:.2f}")
     add_field_section(rep, field_figures)
@@ -438,7 +453,8 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
               caption=f"FE vs analytic at {rad_per_s_to_rpm(w_ref):.0f} rpm, {case.sweeps.speed_torque_n_m:.0f} N·m")
     rep.section("Backlash change (Figs 8–9)")
     rep.text("Δj < 0: the normal backlash closes. Nominal (cold) normal backlash: "
-             f"SP {ref['backlash_nominal_sp'] * 1e6:.1f} µm, PR {ref['backlash_nominal_pr'] * 1e6:.1f} µm. "
+             f"SP {ref.meshes['sun_planet'].backlash_nominal_m * 1e6:.1f} µm, "
+             f"PR {ref.meshes['planet_ring'].backlash_nominal_m * 1e6:.1f} µm. "
              "Reference state: " + case.thermal_state.describe(case.material.thermal_expansion_per_k) + ". Each Δj splits into its preheat part "
              "(every body uniformly at the oil temperature, carrier and housing in their state for it) and its "
              "operating part (frictional heating).")
@@ -458,8 +474,9 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
              "displacements along the line of action with the hot base-pitch mismatch and static load sharing.")
     rep.table(["operating point", ("e_T peak-to-peak SP", "µm"), ("pitch mismatch SP", "µm"),
                ("e_T peak-to-peak PR", "µm"), ("pitch mismatch PR", "µm"), "a pair separates"],
-              [[lab, p["te_pp_sp"] * 1e6, p["te_pitch_mismatch_sp"] * 1e6, p["te_pp_pr"] * 1e6,
-                p["te_pitch_mismatch_pr"] * 1e6, "yes" if p["te_separated_sp"] or p["te_separated_pr"] else "no"]
+              [[lab, p.mesh("sp").te_peak_to_peak_m * 1e6, p.mesh("sp").te_pitch_mismatch_m * 1e6,
+                p.mesh("pr").te_peak_to_peak_m * 1e6, p.mesh("pr").te_pitch_mismatch_m * 1e6,
+                "yes" if p.mesh("sp").te_separated or p.mesh("pr").te_separated else "no"]
                for lab, p in _labelled_points(speed_sweep, torque_sweep)],
               caption="Thermal transmission error", fmt="{:.3f}")
     rep.section("Nonlinear dynamics, original against thermal (Fig. 12)")

@@ -26,11 +26,12 @@ def summary_lines(case, speed_sweep, torque_sweep, dyn, outdir, model_warnings=(
     lines = [f"reference point {n_ref:.0f} rpm, {sw.speed_torque_n_m:.0f} N·m "
              f"(highest speed {n_top:.0f} rpm in brackets):"]
     lines.append("  max temperature (°C)    " + "   ".join(
-        f"{g} {ref[f'T_{g}_max'] - ZERO_C:6.1f} ({top[f'T_{g}_max'] - ZERO_C:.1f})" for g in ("sun", "planet", "ring")))
-    for short, name in (("sp", "sun-planet"), ("pr", "planet-ring")):
-        dj = float(np.max(np.abs(ref[f"dj_{short}"]))) * 1e6
-        dj_top = float(np.max(np.abs(top[f"dj_{short}"]))) * 1e6
-        k0, kc = float(ref[f"km_cold_{short}"]), float(ref[f"kc_{short}"])
+        f"{g} {ref.gears[g].max_temperature_k - ZERO_C:6.1f} ({top.gears[g].max_temperature_k - ZERO_C:.1f})"
+        for g in ("sun", "planet", "ring")))
+    for mesh, name in (("sun_planet", "sun-planet"), ("planet_ring", "planet-ring")):
+        dj = float(np.max(np.abs(ref.meshes[mesh].backlash_change_m))) * 1e6
+        dj_top = float(np.max(np.abs(top.meshes[mesh].backlash_change_m))) * 1e6
+        k0, kc = ref.meshes[mesh].stiffness_cold_n_per_m, ref.meshes[mesh].stiffness_coupled_n_per_m
         lines.append(f"  {name:12s} max |dj| {dj:6.2f} µm ({dj_top:.2f}); k_m cold {k0 * 1e-6:6.1f} N/µm, "
                      f"coupled k_c {kc * 1e-6:6.1f} N/µm ({100 * (kc / k0 - 1):+.1f} %)")
     for label in ("original", "study", "backlash", "physical"):

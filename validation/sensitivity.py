@@ -80,15 +80,15 @@ def variants(case) -> list[Variant]:
 
 # reference-point outputs: label -> (unit, value in that unit from a chain result)
 OUTPUTS = {
-    "sun flank temperature": ("°C", lambda r: r["T_sun_flank_mean"] - 273.15),
-    "planet flank temperature": ("°C", lambda r: r["T_planet_flank_mean"] - 273.15),
-    "ring flank temperature": ("°C", lambda r: r["T_ring_flank_mean"] - 273.15),
-    "max |Δj| SP": ("µm", lambda r: 1e6 * float(np.max(np.abs(r["dj_sp"])))),
-    "max |Δj| PR": ("µm", lambda r: 1e6 * float(np.max(np.abs(r["dj_pr"])))),
-    "k_m(E(T)) SP": ("N/µm", lambda r: 1e-6 * r["km_hot_sp"]),
-    "k_m(E(T)) PR": ("N/µm", lambda r: 1e-6 * r["km_hot_pr"]),
-    "coupled k_c SP": ("N/µm", lambda r: 1e-6 * r["kc_sp"]),
-    "coupled k_c PR": ("N/µm", lambda r: 1e-6 * r["kc_pr"]),
+    "sun flank temperature": ("°C", lambda r: r.gears["sun"].flank_mean_temperature_k - 273.15),
+    "planet flank temperature": ("°C", lambda r: r.gears["planet"].flank_mean_temperature_k - 273.15),
+    "ring flank temperature": ("°C", lambda r: r.gears["ring"].flank_mean_temperature_k - 273.15),
+    "max |Δj| SP": ("µm", lambda r: 1e6 * float(np.max(np.abs(r.meshes["sun_planet"].backlash_change_m)))),
+    "max |Δj| PR": ("µm", lambda r: 1e6 * float(np.max(np.abs(r.meshes["planet_ring"].backlash_change_m)))),
+    "k_m(E(T)) SP": ("N/µm", lambda r: 1e-6 * r.meshes["sun_planet"].stiffness_hot_n_per_m),
+    "k_m(E(T)) PR": ("N/µm", lambda r: 1e-6 * r.meshes["planet_ring"].stiffness_hot_n_per_m),
+    "coupled k_c SP": ("N/µm", lambda r: 1e-6 * r.meshes["sun_planet"].stiffness_coupled_n_per_m),
+    "coupled k_c PR": ("N/µm", lambda r: 1e-6 * r.meshes["planet_ring"].stiffness_coupled_n_per_m),
 }
 
 

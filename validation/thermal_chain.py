@@ -37,16 +37,14 @@ from planetherm import analytic as an
 from planetherm import fem
 from planetherm.errors import InputError
 from planetherm.geometry import gear_radii, mesh_geometry
+from planetherm.validation.chain_result import (LOADED_FLANK_MESH, ChainResult, GearResult, LoadedFlank, MeshResult,
+                                                ReferenceState)
 
 __all__ = ["ChainSettings", "thermal_chain", "flank_samples", "radial_profile", "GEARS"]
 
 GEARS = ("sun", "planet", "ring")
 # the loaded flanks of each gear's FE model: boundary name -> (gear, mesh) key of the analytic flux
-LOADED_FLANKS = {
-    "sun": {"drive_flank": ("sun", "sun_planet")},
-    "planet": {"drive_flank": ("planet", "sun_planet"), "coast_flank": ("planet", "planet_ring")},
-    "ring": {"drive_flank": ("ring", "planet_ring")},
-}
+LOADED_FLANKS = {g: {name: (g, mesh) for name, mesh in flanks.items()} for g, flanks in LOADED_FLANK_MESH.items()}
 # which flank of which gear works in which mesh (for sampling along the meshing line)
 MESH_FLANKS = {"sun_planet": (("sun", "drive_flank"), ("planet", "drive_flank")),
                "planet_ring": (("planet", "coast_flank"), ("ring", "drive_flank"))}
@@ -233,38 +231,36 @@ def _heat_problem(case, gear, mesh, fluxes, w_s, t_oil):
 
 
 def _circle_temperatures(gear, gs, heat, mesh, axis):
-    """T at the pitch and base (ring: root) circles on the tooth centre line and the bore/outer mean."""
+    """T at the pitch and base (ring: root) circles on the tooth centre line and the bore/outer mean
+    (K), as keyword arguments of :class:`GearResult`."""
     rad = gear_radii(gs, gear)
-    out = {}
-    radii = {"pitch": rad.pitch_m}
-    if gear == "ring":
-        radii["root"] = rad.root_m
-    else:
-        radii["base"] = rad.base_m
-    for name, r in radii.items():
-        out[name] = float(heat.temperature(np.array([[r * np.cos(axis)], [r * np.sin(axis)]]))[0])
-    wall = "outer" if gear == "ring" else "bore"
+    ring = gear == "ring"
+    radii = {"pitch_temperature_k": rad.pitch_m, ("root_temperature_k" if ring else "base_temperature_k"):
+             (rad.root_m if ring else rad.base_m)}
+    out = {name: float(heat.temperature(np.array([[r * np.cos(axis)], [r * np.sin(axis)]]))[0])
+           for name, r in radii.items()}
+    wall = "outer" if ring else "bore"
     nodes = np.unique(mesh.facets[:, mesh.boundaries[wall]])
     nodes = nodes[_own_nodes(mesh)[nodes]]
-    out[wall] = float(np.mean(heat.temperature(mesh.p[:, nodes])))
+    out["outer_temperature_k" if ring else "bore_temperature_k"] = float(np.mean(heat.temperature(mesh.p[:, nodes])))
     return out
 
 
 def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSettings(), fe=None,
-                  fields=None) -> dict:
+                  fields=None) -> ChainResult:
     """Run the chain at operating point ``op`` on the gear ``meshes`` {"sun", "planet", "ring"}.
 
     ``fields``, if given, is called as ``fields(gear, heat_solution, elastic_solution, material)``
     for every gear once the FE solutions are final (:class:`planetherm.validation.fields.FieldSink`).
 
-    Returns a flat dict of floats and arrays (SI; keys documented in :data:`RESULT_KEYS` of
-    :mod:`planetherm.validation.pipeline`) so that it can be cached as npz + JSON.
+    Returns a :class:`planetherm.validation.chain_result.ChainResult` (SI; the cache keeps it as
+    :func:`~planetherm.validation.chain_result.to_flat` gives).
     ``fe``: the FE model (``solve_heat``, ``solve_thermoelastic``); default :mod:`planetherm.fem`,
     or the 3D model for ``settings.model == "3d"``.
     """
     if fe is None and settings.model == "3d":
         from planetherm.validation.model3d import thermal_chain_3d
-        return thermal_chain_3d(case, op, meshes, settings)
+        return thermal_chain_3d(case, op, meshes, settings, fields=fields)
     fe = fem if fe is None else fe
     gs = case.gearset
     mats = an.case_materials(case)
@@ -300,36 +296,32 @@ def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSetting
         raise RuntimeError(f"analytic–FE loop did not converge in {settings.max_iterations} iterations "
                            f"(last change {history[-1]:.3g} K > {settings.tolerance_k} K)")
 
-    res: dict = {"iterations": float(iteration), "loop_change_k": history[-1],
-                 "oil_temperature_k": t_contact_oil}
     # --- the reference state: assembly, carrier and housing temperatures (K)
     state = case.thermal_state
     t_asm = state.assembly_temperature_k
     t_planet = _area_mean(meshes["planet"], heat["planet"])
     t_carrier = state.resolve("carrier", t_oil, t_planet)
     t_housing = state.resolve("housing", t_oil, t_planet)
-    res.update(T_assembly_k=t_asm, T_carrier_k=t_carrier, T_housing_k=t_housing, T_planet_mean_k=t_planet)
+    reference = ReferenceState(t_asm, t_carrier, t_housing, t_planet)
     alpha_c = state.expansion_per_k("carrier", mats["planet"].thermal_expansion_per_k)
     alpha_h = state.expansion_per_k("housing", mats["ring"].thermal_expansion_per_k)
     # --- temperatures (the study's Figs 4–5) and heat balance
-    profiles = {}
+    profiles, gear_kw = {}, {}
     for g in GEARS:
         h = heat[g]
         axis = _tooth_axis_angle(meshes[g])
-        for where, t in _circle_temperatures(g, gs, h, meshes[g], axis).items():
-            res[f"T_{g}_{where}"] = t
-        res[f"T_{g}_max"] = float(h.max_temperature)
-        res[f"T_{g}_flank_mean"] = bulk[g]
+        kw = _circle_temperatures(g, gs, h, meshes[g], axis)
         copies = per[g].n_sectors if per[g] is not None else 1  # whole gear
-        res[f"heat_in_{g}_w_per_m"] = float(h.balance.heat_in) * copies
-        res[f"heat_imbalance_{g}"] = float(h.balance.relative_imbalance)
         nodal = h.temperature(meshes[g].p)
         profiles[g] = radial_profile(meshes[g], nodal - t_asm)
-        res[f"dT_profile_r_{g}"], res[f"dT_profile_{g}"] = profiles[g]
-        for name, (pts, _, r) in flanks[g].items():
-            res[f"flank_T_{g}_{name}"] = h.temperature(pts)
-    for key, q in fluxes.items():
-        res[f"heat_rate_{key[0]}_{key[1]}_w"] = q.heat_rate_w()
+        kw.update(max_temperature_k=float(h.max_temperature), flank_mean_temperature_k=bulk[g],
+                  heat_in_w_per_m=float(h.balance.heat_in) * copies,
+                  heat_imbalance=float(h.balance.relative_imbalance),
+                  profile_radius_m=profiles[g][0], profile_delta_t_k=profiles[g][1])
+        (drive, _, r_drive), (coast, _, r_coast) = flanks[g]["drive_flank"], flanks[g]["coast_flank"]
+        kw.update(drive_flank_radius_m=r_drive, drive_flank_temperature_k=h.temperature(drive),
+                  coast_flank_radius_m=r_coast, coast_flank_temperature_k=h.temperature(coast))
+        gear_kw[g] = kw
 
     # --- FE thermoelastic deformation and the analytic models along the loaded flanks
     eps_housing = alpha_h * (t_housing - t_asm)
@@ -341,26 +333,30 @@ def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSetting
                                             periodicity=per[g])
         if fields is not None:
             fields(g, heat[g], elastic[g], mats[g])
+    gears = {}
     for g in GEARS:
         rb = gear_radii(gs, g).base_m
-        for name in LOADED_FLANKS[g]:
+        loaded = {}
+        for name, key in LOADED_FLANKS[g].items():
             pts, normals, r = flanks[g][name]
             on_involute = r > rb * (1 + 1e-9)
             pts, normals, r = pts[:, on_involute], normals[:, on_involute], r[on_involute]
-            tag = f"{g}_{name}"
-            res[f"flank_r_{tag}"] = r
-            res[f"fe_dn_{tag}"] = elastic[g].normal_displacement(pts, normals)
             m = mats[g]
             # the study's analytic model (ring outer face free) and, for the ring, the held ring
             d = an.tooth_thermal_deformation(gs, g, r, profiles[g], m.thermal_expansion_per_k, m.poisson_ratio)
-            res[f"an_dn_{tag}"] = an.flank_normal_displacement(d, rb, g == "ring")
+            held_dn = None
             if g == "ring":
                 d2 = an.tooth_thermal_deformation(gs, g, r, profiles[g], m.thermal_expansion_per_k,
                                                   m.poisson_ratio, **held)
-                res[f"an_held_dn_{tag}"] = an.flank_normal_displacement(d2, rb, True)
-        res[f"fe_ur_{g}_tip"] = float(np.mean(elastic[g].radial_displacement(
-            meshes[g].p[:, np.unique(meshes[g].facets[:, meshes[g].boundaries["tip"]])])))
-        res[f"von_mises_{g}_max_pa"] = float(np.max(elastic[g].nodal_stress()["von_mises"]))
+                held_dn = an.flank_normal_displacement(d2, rb, True)
+            loaded[name] = LoadedFlank(g, name, key[1], heat_rate_w=fluxes[key].heat_rate_w(), radius_m=r,
+                                       fe_normal_displacement_m=elastic[g].normal_displacement(pts, normals),
+                                       analytic_normal_displacement_m=an.flank_normal_displacement(d, rb, g == "ring"),
+                                       analytic_held_normal_displacement_m=held_dn)
+        tip = np.unique(meshes[g].facets[:, meshes[g].boundaries["tip"]])
+        gears[g] = GearResult(g, **gear_kw[g], loaded_flanks=loaded,
+                              tip_radial_displacement_m=float(np.mean(elastic[g].radial_displacement(meshes[g].p[:, tip]))),
+                              von_mises_max_pa=float(np.max(elastic[g].nodal_stress()["von_mises"])))
 
     # --- flash and contact temperatures, backlash change, stiffness and thermal TE (analytic, FE ΔT(r))
     delta_t = {g: profiles[g] for g in GEARS}
@@ -369,50 +365,41 @@ def thermal_chain(case, op, meshes: dict, settings: ChainSettings = ChainSetting
     pre_dt = t_oil - t_asm
     pre_carrier = dict(carrier_delta_t_k=state.resolve("carrier", t_oil, t_oil) - t_asm, carrier_expansion_per_k=alpha_c)
     pre_held = dict(held, housing_delta_t_k=state.resolve("housing", t_oil, t_oil) - t_asm)
-    for mesh, short in (("sun_planet", "sp"), ("planet_ring", "pr")):
+    results = {}
+    for mesh in ("sun_planet", "planet_ring"):
         geo = mesh_geometry(gs, mesh)
         s = geo.positions(settings.n_loa)
-        res[f"s_{short}"] = s
         st = an.mesh_contact_state(gs, mesh, mats, lub, w_s, torque, s_m=s, **options)
         fl = an.mesh_flash_temperature(st, mats)
         (g1, f1), (g2, f2) = MESH_FLANKS[mesh]
-        t1 = np.interp(geo.radius_1(s), flanks[g1][f1][2], res[f"flank_T_{g1}_{f1}"])
-        t2 = np.interp(geo.radius_2(s), flanks[g2][f2][2], res[f"flank_T_{g2}_{f2}"])
-        res[f"bulk_T_{short}"] = 0.5 * (t1 + t2)
-        res[f"flash_{short}"] = np.asarray(fl.flash_k)
-        res[f"contact_T_{short}"] = 0.5 * (t1 + t2) + np.asarray(fl.flash_k)
-        res[f"mu_{short}"] = np.asarray(st.friction_coefficient)
-        res[f"pressure_{short}"] = np.asarray(st.peak_pressure_pa)
+        t1 = np.interp(geo.radius_1(s), *gears[g1].flank_temperature(f1))
+        t2 = np.interp(geo.radius_2(s), *gears[g2].flank_temperature(f2))
         bl = an.backlash_change(gs, mesh, mats, delta_t, s_m=s, **carrier, **held)
         pre = an.backlash_change(gs, mesh, mats, {g: pre_dt for g in GEARS}, s_m=s, **pre_carrier, **pre_held)
-        res[f"backlash_nominal_{short}"] = float(bl.nominal_m)
-        res[f"dj_{short}"] = np.asarray(bl.exact_m)
-        res[f"dj_lin_{short}"] = np.asarray(bl.linearised_m)
-        res[f"dj_preheat_{short}"] = np.asarray(pre.exact_m)
-        res[f"dj_operating_{short}"] = np.asarray(bl.exact_m) - np.asarray(pre.exact_m)
         cs = an.coupled_mesh_stiffness(gs, mesh, mats, delta_t, torque, bulk_temperature_k=dict(bulk),
                                        **carrier, **held)
         cold = an.mesh_stiffness_cycle(gs, mesh, mats)
         hot = an.mesh_stiffness_cycle(gs, mesh, mats, temperature_k=dict(bulk))
-        res[f"km_cold_{short}"] = cold.mean_n_per_m
-        res[f"km_hot_{short}"] = hot.mean_n_per_m
-        res[f"kc_{short}"] = cs.coupled_mean_n_per_m
-        res[f"kt_{short}"] = float(np.mean(cs.thermal_stiffness_n_per_m))
-        res[f"delta_t_{short}"] = np.asarray(cs.thermal_displacement_m)
-        res[f"k_cold_cos_{short}"], res[f"k_cold_sin_{short}"] = cold.cosine_n_per_m, cold.sine_n_per_m
-        res[f"k_hot_cos_{short}"], res[f"k_hot_sin_{short}"] = hot.cosine_n_per_m, hot.sine_n_per_m
-        res[f"half_backlash_cold_{short}"] = cs.nominal_half_backlash_m
-        res[f"half_backlash_hot_{short}"] = cs.hot_half_backlash_m
         te = an.thermal_transmission_error(gs, mesh, mats, delta_t, torque, bulk_temperature_k=dict(bulk),
                                            harmonics=settings.te_harmonics, **carrier, **held)
-        res[f"te_phase_{short}"] = te.phase
-        res[f"te_{short}"] = te.transmission_error_m
-        res[f"te_mean_{short}"] = te.mean_m
-        res[f"te_cos_{short}"], res[f"te_sin_{short}"] = te.cosine_m, te.sine_m
-        res[f"te_pp_{short}"] = te.peak_to_peak_m
-        res[f"te_pitch_mismatch_{short}"] = te.base_pitch_mismatch_m
-        res[f"te_separated_{short}"] = float(np.any(te.separated))
-    return res
+        results[mesh] = MeshResult(
+            mesh, position_m=s, bulk_temperature_k=0.5 * (t1 + t2), flash_temperature_k=np.asarray(fl.flash_k),
+            contact_temperature_k=0.5 * (t1 + t2) + np.asarray(fl.flash_k),
+            friction_coefficient=np.asarray(st.friction_coefficient), peak_pressure_pa=np.asarray(st.peak_pressure_pa),
+            backlash_nominal_m=float(bl.nominal_m), backlash_change_m=np.asarray(bl.exact_m),
+            backlash_change_linearised_m=np.asarray(bl.linearised_m), backlash_change_preheat_m=np.asarray(pre.exact_m),
+            backlash_change_operating_m=np.asarray(bl.exact_m) - np.asarray(pre.exact_m),
+            stiffness_cold_n_per_m=cold.mean_n_per_m, stiffness_hot_n_per_m=hot.mean_n_per_m,
+            stiffness_coupled_n_per_m=cs.coupled_mean_n_per_m,
+            stiffness_thermal_n_per_m=float(np.mean(cs.thermal_stiffness_n_per_m)),
+            thermal_displacement_m=np.asarray(cs.thermal_displacement_m),
+            stiffness_cold_cos_n_per_m=cold.cosine_n_per_m, stiffness_cold_sin_n_per_m=cold.sine_n_per_m,
+            stiffness_hot_cos_n_per_m=hot.cosine_n_per_m, stiffness_hot_sin_n_per_m=hot.sine_n_per_m,
+            half_backlash_cold_m=cs.nominal_half_backlash_m, half_backlash_hot_m=cs.hot_half_backlash_m,
+            te_phase=te.phase, te_m=te.transmission_error_m, te_mean_m=te.mean_m, te_cos_m=te.cosine_m,
+            te_sin_m=te.sine_m, te_peak_to_peak_m=te.peak_to_peak_m, te_pitch_mismatch_m=te.base_pitch_mismatch_m,
+            te_separated=bool(np.any(te.separated)))
+    return ChainResult(iteration, history[-1], t_contact_oil, reference, gears, results)
 
 
 def _area_mean(mesh, heat) -> float:

@@ -13,6 +13,7 @@ import numpy as np
 from planetherm.case import OperatingPoint
 from planetherm.errors import InputError
 from planetherm.validation.cache import Cache
+from planetherm.validation.chain_result import ChainResult, FlatFormatError, from_flat, leaves, to_flat
 from planetherm.validation.fields import FIELDS_STAGE, FieldSink, store_fields
 from planetherm.validation.progress import progress
 from planetherm.validation.validity import ModelWarnings, reissue
@@ -21,7 +22,8 @@ from planetherm.validation.thermal_chain import ChainSettings, thermal_chain
 __all__ = ["build_meshes", "ThermalSweep", "run_thermal_sweep", "run_thermal_points", "thermal_point",
            "field_key", "CHAIN_VERSION"]
 
-CHAIN_VERSION = 2  # raise when thermal_chain's results change meaning (2: reference state, held ring, TE)
+CHAIN_VERSION = 3  # raise when thermal_chain's results change meaning (2: reference state, held ring, TE;
+#                   3: typed results, cached as chain_result.to_flat gives)
 
 
 def build_meshes(gearset, size_factor: float, sector: bool = False) -> dict:
@@ -70,12 +72,13 @@ def _build_meshes_in_subprocess(gearset, size_factor: float, sector: bool = Fals
     return out
 
 
-def thermal_point(case, op: OperatingPoint, settings: ChainSettings, cache: Cache, meshes_fn) -> dict:
+def thermal_point(case, op: OperatingPoint, settings: ChainSettings, cache: Cache, meshes_fn) -> ChainResult:
     """One cached chain run; ``meshes_fn()`` builds the meshes only on a cache miss.
 
     A result with a NaN or infinite value is neither cached nor returned: :class:`InputError`
-    names the operating point and the first non-finite results. The FE fields of a plane-model
-    run go to the cache beside the result (:mod:`.fields`; the 3D model writes none yet).
+    names the operating point and the first non-finite results. The FE fields of the run go to
+    the cache beside the result (:mod:`.fields`). A cached entry in another flat format is
+    recomputed (:func:`~planetherm.validation.chain_result.from_flat`).
     """
     plane = getattr(settings, "model", "plane") == "plane"
 
@@ -87,12 +90,19 @@ def thermal_point(case, op: OperatingPoint, settings: ChainSettings, cache: Cach
         res = finite_result(thermal_chain(case, op, meshes_fn(), settings, fields=sink), "thermal chain", op)
         if sink is not None:
             store_fields(cache, field_key(case, op, settings, cache), case, settings, sink)
-        return res
+        return to_flat(res)
 
+    key = cache.key("thermal_chain", _inputs(case, op, settings), version=CHAIN_VERSION)
     if plane and cache.enabled and not cache.paths(FIELDS_STAGE, field_key(case, op, settings, cache))[1].exists():
         # a result cached before its FE fields were kept: compute both again
-        cache.remove("thermal_chain", cache.key("thermal_chain", _inputs(case, op, settings), version=CHAIN_VERSION))
-    return cache.get_or_compute("thermal_chain", _inputs(case, op, settings), compute, version=CHAIN_VERSION)
+        cache.remove("thermal_chain", key)
+    flat = cache.get_or_compute("thermal_chain", _inputs(case, op, settings), compute, version=CHAIN_VERSION)
+    try:
+        return from_flat(flat)
+    except FlatFormatError:  # an entry of another layout under this key: never misread it
+        cache.remove("thermal_chain", key)
+        return from_flat(cache.get_or_compute("thermal_chain", _inputs(case, op, settings), compute,
+                                              version=CHAIN_VERSION))
 
 
 def field_key(case, op: OperatingPoint, settings: ChainSettings, cache: Cache) -> str:
@@ -100,9 +110,9 @@ def field_key(case, op: OperatingPoint, settings: ChainSettings, cache: Cache) -
     return cache.key(FIELDS_STAGE, _inputs(case, op, settings), version=CHAIN_VERSION)
 
 
-def finite_result(result: dict, stage: str, op: OperatingPoint) -> dict:
+def finite_result(result: ChainResult, stage: str, op: OperatingPoint) -> ChainResult:
     """``result`` unchanged if every float in it is finite; else :class:`InputError`."""
-    bad = [k for k, v in result.items()
+    bad = [path for path, v in leaves(result)
            if (isinstance(v, float) or (isinstance(v, np.ndarray) and v.dtype.kind in "fc"))
            and not np.all(np.isfinite(v))]
     if bad:
@@ -122,18 +132,20 @@ class ThermalSweep:
     """Chain results stacked along one operating condition.
 
     ``variable`` is "speed" (``x`` = sun speed, rad/s) or "torque" (``x`` = sun torque, N·m);
-    ``points[i]`` is the result dict of :func:`thermal_chain` at ``x[i]``.
+    ``points[i]`` is the :class:`~planetherm.validation.chain_result.ChainResult` at ``x[i]``.
     """
 
     variable: str
     x: np.ndarray
     points: tuple
 
-    def scalar(self, key: str) -> np.ndarray:
-        return np.array([float(p[key]) for p in self.points])
+    def scalar(self, get) -> np.ndarray:
+        """``get(point)`` (a float) at every point, e.g. ``sweep.scalar(lambda r: r.gears["sun"].max_temperature_k)``."""
+        return np.array([float(get(p)) for p in self.points])
 
-    def stack(self, key: str) -> np.ndarray:
-        return np.vstack([np.asarray(p[key]) for p in self.points])
+    def stack(self, get) -> np.ndarray:
+        """``get(point)`` (a 1-D array) at every point, one row each."""
+        return np.vstack([np.asarray(get(p)) for p in self.points])
 
 
 _MESHES: dict = {}  # per-process mesh store of the workers: (gearset, size_factor, sector) -> meshes
@@ -230,4 +242,8 @@ def _cached(case, op, settings, cache):
     if getattr(settings, "model", "plane") == "plane" and \
             not cache.paths(FIELDS_STAGE, field_key(case, op, settings, cache))[1].exists():
         return None  # a result cached without its FE fields is computed again
-    return cache.load("thermal_chain", key)
+    flat = cache.load("thermal_chain", key)
+    try:
+        return None if flat is None else from_flat(flat)
+    except FlatFormatError:  # another layout under this key: computed again
+        return None

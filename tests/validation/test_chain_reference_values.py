@@ -52,6 +52,12 @@ def chains(cases, meshes):
     return {k: thermal_chain(c, c.operating_point, meshes, SETTINGS) for k, c in cases.items()}
 
 
+def _heat_rate(res, gear, mesh):
+    """The chain's analytic heat rate (W) into the flank of ``gear`` that works in ``mesh``."""
+    (flank,) = [f for f in res.gears[gear].loaded_flanks.values() if f.mesh == mesh]
+    return flank.heat_rate_w
+
+
 def _radii(gs):
     return {g: gear_radii(gs, g) for g in GEARS}
 
@@ -162,18 +168,18 @@ def test_friction_power_and_heat_input_by_gauss_quadrature(cases, chains, point)
     # the contact oil is at the mean flank temperature of the three bodies (thermal_chain's
     # docstring); at convergence the last iteration's value differs from the final mean by less
     # than the loop tolerance (0.01 K), and it lies well above the inlet temperature
-    mean_flank = float(np.mean([res[f"T_{g}_flank_mean"] for g in GEARS]))
-    assert abs(res["oil_temperature_k"] - mean_flank) <= SETTINGS.tolerance_k
-    assert res["oil_temperature_k"] > case.lubricant.inlet_temperature_k + 1.0
+    mean_flank = float(np.mean([res.gears[g].flank_mean_temperature_k for g in GEARS]))
+    assert abs(res.oil_temperature_k - mean_flank) <= SETTINGS.tolerance_k
+    assert res.oil_temperature_k > case.lubricant.inlet_temperature_k + 1.0
     total = 0.0
     for mesh in ("sun_planet", "planet_ring"):
-        mu = _hand_mu(case, mesh, res["oil_temperature_k"])
+        mu = _hand_mu(case, mesh, res.oil_temperature_k)
         p, p1, p2 = ref.mesh_friction(gs, mesh, radii, w_s, torque, mu)
         total += gamma * n * p
         # the package's own mean friction power (exact Gauss as well): round-off
         mats = an.case_materials(case)
         assert an.mean_friction_power_w(gs, mesh, mats, case.lubricant, w_s, torque,
-                                        oil_temperature_k=res["oil_temperature_k"]) == pytest.approx(p, rel=1e-9)
+                                        oil_temperature_k=res.oil_temperature_k) == pytest.approx(p, rel=1e-9)
         line = ref.Line(gs, mesh, radii)
         w = ref.carrier_frame_spins(w_s, gs.z_sun, gs.z_planet, gs.z_ring)
         om1, om2 = abs(w[line.g1]), abs(w[line.g2])
@@ -181,17 +187,17 @@ def test_friction_power_and_heat_input_by_gauss_quadrature(cases, chains, point)
         integrand = lambda s: mu * line.share(s) * f_n * np.abs(om1 * line.rho1(s) - om2 * line.rho2(s))  # noqa: E731
         bound = gamma * n * _trapezoid_bound(line, integrand, 200) / line.pb
         for gear, part in ((line.g1, p1), (line.g2, p2)):
-            got = res[f"heat_rate_{gear}_{mesh}_w"]
+            got = _heat_rate(res, gear, mesh)
             assert abs(got - gamma * n * part) <= bound + 1e-9 * got, (gear, mesh, got, gamma * n * part, bound)
     # the whole set's heat input (W): e.g. 3 planets × (SP + PR) at the reference point
-    got = sum(res[f"heat_rate_{g}_{m}_w"] for (g, m) in (("sun", "sun_planet"), ("planet", "sun_planet"),
+    got = sum(_heat_rate(res, g, m) for (g, m) in (("sun", "sun_planet"), ("planet", "sun_planet"),
                                                           ("planet", "planet_ring"), ("ring", "planet_ring")))
     assert got == pytest.approx(total, rel=1e-4)
     # heat entering each FE model per metre of face width = its flanks' share / b (W/m)
     for g in GEARS:
-        share = sum(res[f"heat_rate_{gg}_{m}_w"] for gg, m in LOADED[g].values())
+        share = sum(_heat_rate(res, gg, m) for gg, m in LOADED[g].values())
         bodies = n if g == "planet" else 1
-        assert res[f"heat_in_{g}_w_per_m"] * gs.face_width_m * bodies == pytest.approx(share, rel=1e-9)
+        assert res.gears[g].heat_in_w_per_m * gs.face_width_m * bodies == pytest.approx(share, rel=1e-9)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -238,7 +244,7 @@ def _own_heat_solution(case, gear, mesh, res):
     f = f + asm(conv_rhs, fb)
     # the converged state's flux: μ at the chain's contact-oil temperature (E(T) does not enter q̄)
     fluxes = an.flank_heat_fluxes(gs, an.case_materials(case), lub, w_s, torque, n_per_segment=200,
-                                  oil_temperature_k=res["oil_temperature_k"])
+                                  oil_temperature_k=res.oil_temperature_k)
     for name, key in LOADED[gear].items():
         q = FacetMeanFlux(mesh, name, fluxes[key])
         fq = FacetBasis(mesh, e, facets=mesh.boundaries[name])
@@ -267,10 +273,10 @@ def test_bulk_temperatures_against_an_independent_fe(cases, meshes, chains, poin
             nodes = mesh.facets[:, mesh.boundaries[name]]
             mids.append(0.5 * (T[nodes[0]] + T[nodes[1]]))   # P1: T at a facet midpoint
         own = float(np.mean(np.concatenate(mids)))
-        got = res[f"T_{gear}_flank_mean"]
+        got = res.gears[gear].flank_mean_temperature_k
         tol = eps_h * (own - t_oil) + 0.02
         assert abs(got - own) <= tol, (gear, got, own, tol)
-        assert res[f"T_{gear}_max"] == pytest.approx(float(T.max()), abs=eps_h * (T.max() - t_oil) + 0.02)
+        assert res.gears[gear].max_temperature_k == pytest.approx(float(T.max()), abs=eps_h * (T.max() - t_oil) + 0.02)
         assert own - t_oil > 1.0  # the comparison is of a real rise, not of the oil temperature
 
 
@@ -285,7 +291,7 @@ def _alpha(case, which):
 
 
 def _ring_outer_u(case, res):
-    return _alpha(case, "housing") * (res["T_housing_k"] - res["T_assembly_k"]) * case.gearset.ring_outer_radius_m
+    return _alpha(case, "housing") * (res.reference.housing_temperature_k - res.reference.assembly_temperature_k) * case.gearset.ring_outer_radius_m
 
 
 @pytest.mark.parametrize("point", ["reference", "second"])
@@ -300,10 +306,9 @@ def test_flank_displacements_from_the_annulus_closed_form(cases, chains, point):
     gs, mat = case.gearset, case.material
     for gear in GEARS:
         rad = gear_radii(gs, gear)
-        rr, dt = res[f"dT_profile_r_{gear}"], res[f"dT_profile_{gear}"]
+        rr, dt = res.gears[gear].profile_radius_m, res.gears[gear].profile_delta_t_k
         for name in LOADED[gear]:
-            tag = f"{gear}_{name}"
-            r = res[f"flank_r_{tag}"]
+            r = res.gears[gear].loaded_flanks[name].radius_m
             thick = lambda x, g=gear: involute.tooth_thickness(gs, g, x)  # noqa: E731
             if gear == "ring":
                 free, *_ = ref.flank_normal_displacement(gs, gear, rad, r, rr, dt, mat.thermal_expansion_per_k,
@@ -311,15 +316,15 @@ def test_flank_displacements_from_the_annulus_closed_form(cases, chains, point):
                 held, *_ = ref.flank_normal_displacement(gs, gear, rad, r, rr, dt, mat.thermal_expansion_per_k,
                                                          mat.poisson_ratio, thick, _ring_outer_u(case, res))
                 scale = np.max(np.abs(held))
-                assert np.max(np.abs(res[f"an_dn_{tag}"] - free)) <= 1e-3 * np.max(np.abs(free))
-                assert np.max(np.abs(res[f"an_held_dn_{tag}"] - held)) <= 1e-3 * scale
-                assert np.max(np.abs(res[f"fe_dn_{tag}"] - held)) <= 0.15 * scale
+                assert np.max(np.abs(res.gears[gear].loaded_flanks[name].analytic_normal_displacement_m - free)) <= 1e-3 * np.max(np.abs(free))
+                assert np.max(np.abs(res.gears[gear].loaded_flanks[name].analytic_held_normal_displacement_m - held)) <= 1e-3 * scale
+                assert np.max(np.abs(res.gears[gear].loaded_flanks[name].fe_normal_displacement_m - held)) <= 0.15 * scale
             else:
                 own, *_ = ref.flank_normal_displacement(gs, gear, rad, r, rr, dt, mat.thermal_expansion_per_k,
                                                         mat.poisson_ratio, thick)
                 scale = np.max(np.abs(own))
-                assert np.max(np.abs(res[f"an_dn_{tag}"] - own)) <= 1e-3 * scale
-                assert np.max(np.abs(res[f"fe_dn_{tag}"] - own)) <= 0.05 * scale
+                assert np.max(np.abs(res.gears[gear].loaded_flanks[name].analytic_normal_displacement_m - own)) <= 1e-3 * scale
+                assert np.max(np.abs(res.gears[gear].loaded_flanks[name].fe_normal_displacement_m - own)) <= 0.05 * scale
 
 
 def _hand_dj_linearised(case, res, mesh, short):
@@ -333,14 +338,14 @@ def _hand_dj_linearised(case, res, mesh, short):
     gs, mat = case.gearset, case.material
     radii = _radii(gs)
     line = ref.Line(gs, mesh, radii)
-    s = res[f"s_{short}"]
+    s = res.mesh(short).position_m
     out = {}
     for gear, r in ((line.g1, line.r1(s)), (line.g2, line.r2(s))):
         rad = radii[gear]
         thick = lambda x, g=gear: involute.tooth_thickness(gs, g, x)  # noqa: E731
         outer = _ring_outer_u(case, res) if gear == "ring" else None
-        _, u_t, s0, s1 = ref.flank_normal_displacement(gs, gear, rad, r, res[f"dT_profile_r_{gear}"],
-                                                       res[f"dT_profile_{gear}"], mat.thermal_expansion_per_k,
+        _, u_t, s0, s1 = ref.flank_normal_displacement(gs, gear, rad, r, res.gears[gear].profile_radius_m,
+                                                       res.gears[gear].profile_delta_t_k, mat.thermal_expansion_per_k,
                                                        mat.poisson_ratio, thick, outer)
         inv_r = involute.inv(np.arccos(rad.base_m / r))
         sign = -1.0 if gear == "ring" else 1.0
@@ -348,7 +353,7 @@ def _hand_dj_linearised(case, res, mesh, short):
         drb = rad.base_m * u_t / r
         out[gear] = (drb, 2 * drb * (th1 + sign * inv_r) + 2 * rad.base_m * (th1 - th0))
     (drb1, dsb1), (drb2, dsb2) = out[line.g1], out[line.g2]
-    da = _alpha(case, "carrier") * (res["T_carrier_k"] - res["T_assembly_k"]) * line.a
+    da = _alpha(case, "carrier") * (res.reference.carrier_temperature_k - res.reference.assembly_temperature_k) * line.a
     dpb2 = 2 * math.pi * drb2 / line.z2
     aw = line.alpha_w
     if line.internal:
@@ -363,12 +368,12 @@ def test_backlash_change_from_the_linearised_formula(cases, chains, point):
     # above) → 1e-3 of the largest term. Against the exact Δj: the neglected second-order terms,
     # O(ε) relative with ε = α ΔT_max ≤ 1e-3 here → 2·ε_max of the largest term.
     case, res = cases[point], chains[point]
-    eps_max = case.material.thermal_expansion_per_k * max(np.max(np.abs(res[f"dT_profile_{g}"])) for g in GEARS)
+    eps_max = case.material.thermal_expansion_per_k * max(np.max(np.abs(res.gears[g].profile_delta_t_k)) for g in GEARS)
     for mesh, short in (("sun_planet", "sp"), ("planet_ring", "pr")):
         dj, da = _hand_dj_linearised(case, res, mesh, short)
         term = max(np.max(np.abs(dj)), 2 * math.sin(case.gearset.pressure_angle_rad) * abs(da))
-        assert np.max(np.abs(res[f"dj_lin_{short}"] - dj)) <= 1e-3 * term, (mesh, res[f"dj_lin_{short}"][:3], dj[:3])
-        assert np.max(np.abs(res[f"dj_{short}"] - dj)) <= 1e-3 * term + 2 * eps_max * term
+        assert np.max(np.abs(res.mesh(short).backlash_change_linearised_m - dj)) <= 1e-3 * term, (mesh, res.mesh(short).backlash_change_linearised_m[:3], dj[:3])
+        assert np.max(np.abs(res.mesh(short).backlash_change_m - dj)) <= 1e-3 * term + 2 * eps_max * term
 
 
 @pytest.mark.parametrize("point", ["reference", "second"])
@@ -385,15 +390,15 @@ def test_mesh_stiffness_against_iso_6336_and_its_temperature_scaling(cases, chai
         eps = (line.s_e - line.s_a) / line.pb
         iso = ref.iso_6336_mesh_stiffness_n_per_m(line.z1, math.inf if line.internal else line.z2, eps,
                                                   gs.face_width_m, gs.dedendum_coef)
-        assert res[f"km_cold_{short}"] == pytest.approx(iso, rel=0.25)
-        ratios = [1 - mat.youngs_modulus_temp_coef_per_k * (res[f"T_{g}_flank_mean"] - mat.reference_temperature_k)
+        assert res.mesh(short).stiffness_cold_n_per_m == pytest.approx(iso, rel=0.25)
+        ratios = [1 - mat.youngs_modulus_temp_coef_per_k * (res.gears[g].flank_mean_temperature_k - mat.reference_temperature_k)
                   for g in (line.g1, line.g2)]
-        k_ratio = res[f"km_hot_{short}"] / res[f"km_cold_{short}"]
+        k_ratio = res.mesh(short).stiffness_hot_n_per_m / res.mesh(short).stiffness_cold_n_per_m
         assert min(ratios) * (1 - 1e-9) <= k_ratio <= max(ratios) * (1 + 1e-9)
         assert k_ratio < 1 - 1e-3   # the gears are hot: E and k fall
         # thermal "stiffness" of the study, k_T = F_n/|δ_T| with F_n = T_s/(N r_bs) by hand
         f_n = case.operating_point.sun_torque_n_m / (gs.n_planets * gear_radii(gs, "sun").base_m)
-        assert res[f"kt_{short}"] == pytest.approx(float(np.mean(f_n / np.abs(res[f"delta_t_{short}"]))), rel=1e-12)
+        assert res.mesh(short).stiffness_thermal_n_per_m == pytest.approx(float(np.mean(f_n / np.abs(res.mesh(short).thermal_displacement_m))), rel=1e-12)
 
 
 @pytest.mark.parametrize("point", ["reference", "second"])
@@ -409,7 +414,7 @@ def test_thermal_displacement_in_single_contact_includes_the_carrier(cases, chai
     radii = _radii(gs)
     for mesh, short in (("sun_planet", "sp"), ("planet_ring", "pr")):
         line = ref.Line(gs, mesh, radii)
-        phase = np.linspace(0.0, 1.0, len(res[f"delta_t_{short}"]), endpoint=False)
+        phase = np.linspace(0.0, 1.0, len(res.mesh(short).thermal_displacement_m), endpoint=False)
         eps = (line.s_e - line.s_a) / line.pb
         single = phase > eps - 1 + 1e-6
         s = line.s_a + phase[single] * line.pb
@@ -417,16 +422,16 @@ def test_thermal_displacement_in_single_contact_includes_the_carrier(cases, chai
         for gear, r in ((line.g1, line.r1(s)), (line.g2, line.r2(s))):
             thick = lambda x, g=gear: involute.tooth_thickness(gs, g, x)  # noqa: E731
             outer = _ring_outer_u(case, res) if gear == "ring" else None
-            dn, *_ = ref.flank_normal_displacement(gs, gear, radii[gear], r, res[f"dT_profile_r_{gear}"],
-                                                   res[f"dT_profile_{gear}"], mat.thermal_expansion_per_k,
+            dn, *_ = ref.flank_normal_displacement(gs, gear, radii[gear], r, res.gears[gear].profile_radius_m,
+                                                   res.gears[gear].profile_delta_t_k, mat.thermal_expansion_per_k,
                                                    mat.poisson_ratio, thick, outer)
             total += dn
-        da = _alpha(case, "carrier") * (res["T_carrier_k"] - res["T_assembly_k"]) * line.a
+        da = _alpha(case, "carrier") * (res.reference.carrier_temperature_k - res.reference.assembly_temperature_k) * line.a
         carrier = (1.0 if line.internal else -1.0) * da * math.sin(line.alpha_w)
         expect = total + carrier
         term = max(np.max(np.abs(total)), abs(carrier))
         assert single.sum() >= 10
-        assert np.max(np.abs(res[f"delta_t_{short}"][single] - expect)) <= 1e-3 * term, (mesh, expect[:3], res[f"delta_t_{short}"][single][:3])
+        assert np.max(np.abs(res.mesh(short).thermal_displacement_m[single] - expect)) <= 1e-3 * term, (mesh, expect[:3], res.mesh(short).thermal_displacement_m[single][:3])
 
 
 def test_backlash_default_carrier_expansion_is_the_planets():

@@ -10,6 +10,8 @@ reading fails here.
 """
 from dataclasses import dataclass, field
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -17,6 +19,7 @@ import planetherm
 from planetherm.case import rpm_to_rad_per_s
 from planetherm.geometry import mesh_geometry
 from planetherm.validation import claims as cl
+from planetherm.validation.chain_result import ChainResult, GearResult, LoadedFlank, MeshResult
 from planetherm.validation.pipeline_report import LOCATIONS, dynamics_claims, evaluate_claims
 from planetherm.validation.thermal_sweep import ThermalSweep
 
@@ -32,20 +35,29 @@ def case():
     return planetherm.load_case()
 
 
+def _filled(cls, **given):
+    """A result dataclass with ``given`` fields and NaN in every other required one (unused here)."""
+    rest = {f.name: np.nan for f in dataclasses.fields(cls) if f.name not in given
+            and f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING}
+    return cls(**rest, **given)
+
+
 def _point(case, temp, dj_scale, k_sp, k_pr, variant):
     gs = case.gearset
-    p = {}
+    circles = {}
     for g, locs in LOCATIONS.items():
-        for loc in locs:
-            p[f"T_{g}_{loc}"] = temp[g] + (1.0 if loc == "pitch" else 0.0)
+        circles[g] = {f"{loc}_temperature_k": temp[g] + (1.0 if loc == "pitch" else 0.0) for loc in locs}
     if variant == "T1":  # planet below ring at the bore/outer location
-        p["T_planet_bore"] = p["T_ring_outer"] - 1.0
+        circles["planet"]["bore_temperature_k"] = circles["ring"]["outer_temperature_k"] - 1.0
     # ring flank, radii root (large) → tip; analytic and FE both rising root → tip, analytic ≥ FE
     r = np.linspace(0.094, 0.0985, 12)
     rise = (r.max() - r) / (r.max() - r.min())
-    p["flank_r_ring_drive_flank"] = r
-    p["an_dn_ring_drive_flank"] = 1e-6 * (1 + 4 * rise)
-    p["fe_dn_ring_drive_flank"] = (1.2 if variant == "D1" else 0.8) * 1e-6 * (1 + 4 * rise)
+    ring_flank = _filled(LoadedFlank, gear="ring", flank="drive_flank", mesh="planet_ring", radius_m=r,
+                         analytic_normal_displacement_m=1e-6 * (1 + 4 * rise),
+                         fe_normal_displacement_m=(1.2 if variant == "D1" else 0.8) * 1e-6 * (1 + 4 * rise))
+    gears = {g: _filled(GearResult, gear=g, **circles[g],
+                        loaded_flanks={"drive_flank": ring_flank} if g == "ring" else {}) for g in LOCATIONS}
+    meshes = {}
     for mesh, sh in (("sun_planet", "sp"), ("planet_ring", "pr")):
         g = mesh_geometry(gs, mesh)
         s = np.linspace(g.s_a_m, g.s_e_m, 21)
@@ -53,10 +65,11 @@ def _point(case, temp, dj_scale, k_sp, k_pr, variant):
         if variant == "B1":
             shape = shape[::-1]
         size = (0.5 if sh == "pr" else 1.0) * (2.5 if (variant == "B2" and sh == "pr") else 1.0)
-        p[f"s_{sh}"] = s
-        p[f"dj_{sh}"] = -1e-6 * dj_scale * size * shape                # closing: Δj < 0
-    p.update(kc_sp=k_sp, kc_pr=k_pr, km_hot_sp=k_sp, km_hot_pr=k_pr)
-    return p
+        k = k_sp if sh == "sp" else k_pr
+        meshes[mesh] = _filled(MeshResult, mesh=mesh, position_m=s,
+                               backlash_change_m=-1e-6 * dj_scale * size * shape,  # closing: Δj < 0
+                               stiffness_coupled_n_per_m=k, stiffness_hot_n_per_m=k)
+    return _filled(ChainResult, gears=gears, meshes=meshes)
 
 
 def _sweeps(case, variant=None):
@@ -107,9 +120,9 @@ def test_k2_reads_the_reading_stiffness_series(case):
     speed, torque = _sweeps(case)
     pts = []
     for i, p in enumerate(speed.points):
-        q = dict(p)
-        q.update(km_hot_sp=4.0e8 + 1e6 * i, km_hot_pr=4.5e8 + 1e6 * i)
-        pts.append(q)
+        hot = {"sun_planet": 4.0e8 + 1e6 * i, "planet_ring": 4.5e8 + 1e6 * i}
+        pts.append(dataclasses.replace(p, meshes={m: dataclasses.replace(r, stiffness_hot_n_per_m=hot[m])
+                                                  for m, r in p.meshes.items()}))
     speed = ThermalSweep("speed", speed.x, tuple(pts))
     k2 = {rd: _verdicts(case, (speed, torque), reading=rd)["K2"] for rd in READINGS}
     assert k2 == {"study": cl.HOLDS, "backlash": cl.DOES_NOT_HOLD, "physical": cl.DOES_NOT_HOLD}

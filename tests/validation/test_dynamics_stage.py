@@ -11,33 +11,46 @@ from planetherm.dynamics import PlanetarySweep, steady_response
 from planetherm.errors import InputError
 from planetherm.validation.dynamics_stage import (READINGS, ThermalSweepFactory, extension_speeds,
                                                   original_parameters, thermal_tables)
+from planetherm.validation.chain_result import ChainResult, MeshResult
 from planetherm.validation.thermal_sweep import ThermalSweep
 
 GEARS = ("sun", "planet", "ring")
 
 
 def _analytic_point(case, mats, dt, torque=100.0):
-    """The keys of a thermal-chain result the dynamics use, from the analytic models at a uniform
+    """The parts of a thermal-chain result the dynamics use, from the analytic models at a uniform
     rise dt (K) of every body, carrier and housing (no FE needed for this limit)."""
     gs, alpha = case.gearset, mats["sun"].thermal_expansion_per_k
     held = dict(ring_boundary="outer_fixed", housing_delta_t_k=dt, housing_expansion_per_k=alpha,
                 carrier_delta_t_k=dt, carrier_expansion_per_k=alpha)
     t = {g: case.thermal_state.assembly_temperature_k + dt for g in GEARS}
-    pt = {}
-    for mesh, sh in (("sun_planet", "sp"), ("planet_ring", "pr")):
+    meshes = {}
+    for mesh in ("sun_planet", "planet_ring"):
         cold = an.mesh_stiffness_cycle(gs, mesh, mats)
         hot = an.mesh_stiffness_cycle(gs, mesh, mats, temperature_k=t)
         cs = an.coupled_mesh_stiffness(gs, mesh, mats, {g: dt for g in GEARS}, torque, bulk_temperature_k=t, **held)
         te = an.thermal_transmission_error(gs, mesh, mats, {g: dt for g in GEARS}, torque, bulk_temperature_k=t,
                                            harmonics=10, **held)
-        pt.update({f"km_cold_{sh}": cold.mean_n_per_m, f"k_cold_cos_{sh}": cold.cosine_n_per_m,
-                   f"k_cold_sin_{sh}": cold.sine_n_per_m, f"km_hot_{sh}": hot.mean_n_per_m,
-                   f"k_hot_cos_{sh}": hot.cosine_n_per_m, f"k_hot_sin_{sh}": hot.sine_n_per_m,
-                   f"half_backlash_cold_{sh}": cs.nominal_half_backlash_m,
-                   f"half_backlash_hot_{sh}": cs.hot_half_backlash_m,
-                   f"kt_{sh}": float(np.mean(cs.thermal_stiffness_n_per_m)),
-                   f"te_cos_{sh}": te.cosine_m, f"te_sin_{sh}": te.sine_m})
-    return pt
+        meshes[mesh] = filled(MeshResult, mesh=mesh, stiffness_cold_n_per_m=cold.mean_n_per_m,
+                              stiffness_cold_cos_n_per_m=cold.cosine_n_per_m, stiffness_cold_sin_n_per_m=cold.sine_n_per_m,
+                              stiffness_hot_n_per_m=hot.mean_n_per_m, stiffness_hot_cos_n_per_m=hot.cosine_n_per_m,
+                              stiffness_hot_sin_n_per_m=hot.sine_n_per_m, half_backlash_cold_m=cs.nominal_half_backlash_m,
+                              half_backlash_hot_m=cs.hot_half_backlash_m,
+                              stiffness_thermal_n_per_m=float(np.mean(cs.thermal_stiffness_n_per_m)),
+                              te_cos_m=te.cosine_m, te_sin_m=te.sine_m)
+    return filled(ChainResult, meshes=meshes)
+
+
+def filled(cls, **given):
+    """A result dataclass with ``given`` fields and NaN in every other required one (unused here)."""
+    rest = {f.name: np.nan for f in dataclasses.fields(cls) if f.name not in given
+            and f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING}
+    return cls(**rest, **given)
+
+
+def with_meshes(point, **fields):
+    """``point`` with the same ``fields`` replaced in both meshes."""
+    return dataclasses.replace(point, meshes={m: dataclasses.replace(r, **fields) for m, r in point.meshes.items()})
 
 
 @pytest.fixture(scope="module")
@@ -127,12 +140,9 @@ def _two_point_sweep(base_point):
     """Two operating points with distinct, hand-chosen thermal data (SI)."""
     pts = []
     for hb, km, kc1, kt, te1 in ((40e-6, 5.0e8, 1.0e7, 1.0e9, 1.0e-7), (50e-6, 6.0e8, 2.0e7, 2.0e9, 3.0e-7)):
-        p = dict(base_point)
-        for sh in ("sp", "pr"):
-            p.update({f"half_backlash_hot_{sh}": hb, f"km_hot_{sh}": km, f"k_hot_cos_{sh}": np.array([kc1]),
-                      f"k_hot_sin_{sh}": np.array([0.0]), f"kt_{sh}": kt, f"te_cos_{sh}": np.array([te1]),
-                      f"te_sin_{sh}": np.array([0.0])})
-        pts.append(p)
+        pts.append(with_meshes(base_point, half_backlash_hot_m=hb, stiffness_hot_n_per_m=km,
+                               stiffness_hot_cos_n_per_m=np.array([kc1]), stiffness_hot_sin_n_per_m=np.array([0.0]),
+                               stiffness_thermal_n_per_m=kt, te_cos_m=np.array([te1]), te_sin_m=np.array([0.0])))
     return pts
 
 

@@ -5,6 +5,8 @@ table value differs between the meshes and between the two torques, so a swap of
 keys (hot vs cold, k_T vs k_m) or of operating points changes a number that is asserted. The
 reference is the hand interpolation at a torque one quarter of the way between the two points.
 """
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -26,15 +28,16 @@ def setup():
     base_point = _analytic_point(case, an.case_materials(case), 0.0)
     pts = []
     for i in range(2):
-        p = dict(base_point)
-        for sh in ("sp", "pr"):
+        meshes = {}
+        for sh, mesh in (("sp", "sun_planet"), ("pr", "planet_ring")):
             hb, km, kc1, kt, te1 = DATA[(i, sh)]
-            p.update({f"half_backlash_hot_{sh}": hb, f"km_hot_{sh}": km, f"k_hot_cos_{sh}": np.array([kc1]),
-                      f"k_hot_sin_{sh}": np.array([0.0]), f"kt_{sh}": kt, f"te_cos_{sh}": np.array([te1]),
-                      f"te_sin_{sh}": np.array([0.0]),
-                      # the cold keys must not leak into a thermal system: make them distinct
-                      f"half_backlash_cold_{sh}": 1e-3, f"km_cold_{sh}": 1.0e7})
-        pts.append(p)
+            meshes[mesh] = dataclasses.replace(
+                base_point.meshes[mesh], half_backlash_hot_m=hb, stiffness_hot_n_per_m=km,
+                stiffness_hot_cos_n_per_m=np.array([kc1]), stiffness_hot_sin_n_per_m=np.array([0.0]),
+                stiffness_thermal_n_per_m=kt, te_cos_m=np.array([te1]), te_sin_m=np.array([0.0]),
+                # the cold values must not leak into a thermal system: make them distinct
+                half_backlash_cold_m=1e-3, stiffness_cold_n_per_m=1.0e7)
+        pts.append(dataclasses.replace(base_point, meshes=meshes))
     sweep = ThermalSweep("torque", np.array([100.0, 300.0]), tuple(pts))
     base = original_parameters(case, base_point, 100.0)
     return case, base, sweep

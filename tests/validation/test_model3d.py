@@ -45,10 +45,10 @@ def test_3d_chain_heat_input_and_balance(models, case):
         for res in (stress, solid):
             # the conservative flank flux: the FE heat input is the analytic heat rate of the
             # gear's loaded flanks (at that model's converged temperatures)
-            rate = sum(v for k, v in res.items() if k.startswith(f"heat_rate_{g}_") and k.endswith("_w"))
-            assert res[f"heat_in_{g}_w_per_m"] * b * bodies == pytest.approx(rate, rel=1e-9)
-            assert abs(res[f"heat_imbalance_{g}"]) < 1e-9
-        assert solid[f"fe3d_seconds_{g}"] > 0 and solid[f"fe3d_nodes_{g}"] > 0
+            rate = sum(fl.heat_rate_w for fl in res.gears[g].loaded_flanks.values())
+            assert res.gears[g].heat_in_w_per_m * b * bodies == pytest.approx(rate, rel=1e-9)
+            assert abs(res.gears[g].heat_imbalance) < 1e-9
+        assert solid.gears[g].fe3d_seconds > 0 and solid.gears[g].fe3d_nodes > 0
 
 
 def test_plane_heat_model_within_the_biot_estimate(models, case):
@@ -61,25 +61,28 @@ def test_plane_heat_model_within_the_biot_estimate(models, case):
         r = np.linspace(min(rad.root_m, rad.tip_m), max(rad.root_m, rad.tip_m, gs.ring_outer_radius_m
                                                           if g == "ring" else 0.0), 50)
         bi = float(np.max(an.case_end_face_htc(case, g, r, w))) * gs.face_width_m / (2 * k)
-        rise = solid[f"T_{g}_flank_mean"] - t_oil
-        assert abs(stress[f"T_{g}_flank_mean"] - solid[f"T_{g}_flank_mean"]) <= bi / 3 * rise, (g, bi)
+        rise = solid.gears[g].flank_mean_temperature_k - t_oil
+        assert abs(stress.gears[g].flank_mean_temperature_k - solid.gears[g].flank_mean_temperature_k) <= bi / 3 * rise, (g, bi)
 
 
 def test_ring_clamped_in_3d_lies_between_plane_stress_and_strain(models, case):
     stress, strain, solid = models
-    tag = "ring_drive_flank"
+    fe = {m: r.gears["ring"].loaded_flanks["drive_flank"] for m, r in (("stress", stress), ("strain", strain),
+                                                                       ("3d", solid))}
     # pointwise along the flank (signed: the housing may pull the ring inward)
-    assert np.all(stress[f"fe_dn_{tag}"] < solid[f"fe_dn_{tag}"]) and np.all(solid[f"fe_dn_{tag}"] < strain[f"fe_dn_{tag}"])
+    assert np.all(fe["stress"].fe_normal_displacement_m < fe["3d"].fe_normal_displacement_m)
+    assert np.all(fe["3d"].fe_normal_displacement_m < fe["strain"].fe_normal_displacement_m)
     # the mid-plane, farthest from the end faces, is held most like plane strain
-    assert np.all(solid[f"fe_dn_{tag}"] < solid[f"fe_dn_mid_{tag}"])
-    assert np.all(solid[f"fe_dn_mid_{tag}"] < strain[f"fe_dn_{tag}"])
+    assert np.all(fe["3d"].fe_normal_displacement_m < fe["3d"].fe_mid_plane_normal_displacement_m)
+    assert np.all(fe["3d"].fe_mid_plane_normal_displacement_m < fe["strain"].fe_normal_displacement_m)
     err = plane_vs_3d(stress, strain, solid)
     # free sun and planet: 3D differs from plane stress only through the non-uniform part of T,
     # so the error is below (1 + nu) (T spread)/(rise above the stress-free temperature)
     nu = case.material.poisson_ratio
     for g in ("sun", "planet"):
         t_ref = an.case_materials(case)[g].reference_temperature_k
-        spread = (solid[f"T_{g}_max"] - np.min(solid[f"dT_profile_{g}"] + t_ref)) / (solid[f"T_{g}_flank_mean"] - t_ref)
+        sg = solid.gears[g]
+        spread = (sg.max_temperature_k - np.min(sg.profile_delta_t_k + t_ref)) / (sg.flank_mean_temperature_k - t_ref)
         for name in LOADED_FLANKS[g]:
             assert err[f"{g}_{name}"]["stress"] < 100 * (1 + nu) * spread
             assert err[f"{g}_{name}"]["strain"] > err[f"{g}_{name}"]["stress"]

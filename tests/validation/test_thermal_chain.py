@@ -38,22 +38,25 @@ def test_fe_heat_input_equals_analytic_heat_rate(case, coarse):
 
 def test_chain_heat_balance_and_ordering(result, case):
     for g in ("sun", "planet", "ring"):
-        assert abs(result[f"heat_imbalance_{g}"]) < 1e-9  # issue 3: every balance closes to 1e-9
-        assert result[f"T_{g}_max"] > case.lubricant.inlet_temperature_k  # heated above the oil
-    assert result["loop_change_k"] < 0.01
+        assert abs(result.gears[g].heat_imbalance) < 1e-9  # issue 3: every balance closes to 1e-9
+        assert result.gears[g].max_temperature_k > case.lubricant.inlet_temperature_k  # heated above the oil
+    assert result.loop_change_k < 0.01
     # the sun, meshing N times per carrier revolution with the largest sliding, runs hottest
-    assert result["T_sun_pitch"] > result["T_planet_pitch"] > result["T_ring_pitch"]
+    pitch = {g: result.gears[g].pitch_temperature_k for g in ("sun", "planet", "ring")}
+    assert pitch["sun"] > pitch["planet"] > pitch["ring"]
 
 
 def test_fe_and_analytic_deformation_agree_on_external_gears(result):
     # model.md §7 analytic tooth model against the FE on the free sun and planet (same ΔT(r)):
     # within 5 % of the FE maximum (measured 0.1–0.5 %)
-    for tag in ("sun_drive_flank", "planet_drive_flank", "planet_coast_flank"):
-        fe, anl = result[f"fe_dn_{tag}"], result[f"an_dn_{tag}"]
+    for g, name in (("sun", "drive_flank"), ("planet", "drive_flank"), ("planet", "coast_flank")):
+        fl = result.gears[g].loaded_flanks[name]
+        fe, anl = fl.fe_normal_displacement_m, fl.analytic_normal_displacement_m
         assert np.max(np.abs(fe - anl)) < 0.05 * np.max(np.abs(fe))
     # ring held by the housing (at the oil temperature) in both models: the same 5 % bound as the
     # free external gears, whose bodies the analytic model idealises the same way (measured 0.1 %)
-    fe, anl = result["fe_dn_ring_drive_flank"], result["an_held_dn_ring_drive_flank"]
+    ring = result.gears["ring"].loaded_flanks["drive_flank"]
+    fe, anl = ring.fe_normal_displacement_m, ring.analytic_held_normal_displacement_m
     assert np.max(np.abs(fe - anl)) < 0.05 * np.max(np.abs(fe))
 
 
@@ -80,11 +83,12 @@ def test_reference_state_defaults_and_preheat_split(result, case):
     # Preheat = every body, carrier and housing uniformly at the oil temperature: Δj = j α ΔT
     # (model.md §8) with ΔT = 70 − 20 K; the operating part is the rest.
     t_oil, t_asm = case.lubricant.inlet_temperature_k, case.thermal_state.assembly_temperature_k
-    assert result["T_carrier_k"] == t_oil and result["T_housing_k"] == t_oil and result["T_assembly_k"] == t_asm
+    st = result.reference
+    assert st.carrier_temperature_k == t_oil and st.housing_temperature_k == t_oil and st.assembly_temperature_k == t_asm
     alpha = case.material.thermal_expansion_per_k
-    for sh in ("sp", "pr"):
-        j = result[f"backlash_nominal_{sh}"]
-        assert np.allclose(result[f"dj_preheat_{sh}"], j * alpha * (t_oil - t_asm), rtol=1e-6)
+    for m in result.meshes.values():
+        j = m.backlash_nominal_m
+        assert np.allclose(m.backlash_change_preheat_m, j * alpha * (t_oil - t_asm), rtol=1e-6)
 
 
 def test_held_ring_at_the_housing_temperature_is_stress_free(case, coarse):
@@ -111,11 +115,15 @@ def test_stiffness_claims_read_the_stiffness_of_their_reading(result, case):
     from planetherm.validation.pipeline_report import evaluate_claims
     from planetherm.validation.thermal_sweep import ThermalSweep
 
+    import dataclasses
+
     pts = []
     for i in range(3):
-        p = dict(result)
-        p.update(kc_sp=1.0e8 + i, kc_pr=2.0e8 + i, km_hot_sp=6.0e8 - i, km_hot_pr=5.0e8 - i)
-        pts.append(p)
+        sp = dataclasses.replace(result.meshes["sun_planet"], stiffness_coupled_n_per_m=1.0e8 + i,
+                                 stiffness_hot_n_per_m=6.0e8 - i)
+        pr = dataclasses.replace(result.meshes["planet_ring"], stiffness_coupled_n_per_m=2.0e8 + i,
+                                 stiffness_hot_n_per_m=5.0e8 - i)
+        pts.append(dataclasses.replace(result, meshes={"sun_planet": sp, "planet_ring": pr}))
     sweep = ThermalSweep("speed", np.array([100.0, 200.0, 300.0]), tuple(pts))
     k1 = {rd: {r.id: r for r in evaluate_claims(case, sweep, sweep, None, rd)}["K1"].verdict
           for rd in ("study", "backlash", "physical")}
@@ -136,4 +144,4 @@ def test_sector_chain_equals_the_whole_gear_chain(case, result):
     assert len(rows) > 20
     worst = max(rows, key=lambda r: r[3])
     assert worst[3] <= 1e-6, worst
-    assert res["iterations"] == result["iterations"]
+    assert res.iterations == result.iterations
