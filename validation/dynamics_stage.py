@@ -261,6 +261,7 @@ def run_dynamics_stage(case, prof, speed_sweep, torque_sweep, outdir: Path, cach
     from planetherm.case import rad_per_s_to_rpm
     from planetherm.dynamics.plots import plot_response_panel
     from planetherm.validation.progress import progress
+    from planetherm.validation.sweep_data import bifurcation_dataset, write_netcdf
 
     sw, dyn = case.sweeps, case.dynamics
     base = original_parameters(case, _nearest(speed_sweep, sw.torque_speed_rad_per_s), sw.speed_torque_n_m)
@@ -288,7 +289,8 @@ def run_dynamics_stage(case, prof, speed_sweep, torque_sweep, outdir: Path, cach
             res = bifurcation(factory, values, parameter=parameter, executor=executor, workers=workers,
                               scheduler=scheduler, checkpoint_dir=str(ckdir), n_transient=prof.n_transient,
                               n_record=prof.n_record, progress=lambda n, total: bar.update(n - bar.n))
-        res.save(outdir / "data", stem=f"bifurcation_{name}")
+        write_netcdf(bifurcation_dataset(res, factory, name, SYSTEM_TITLES[name]),
+                     outdir / "data" / f"bifurcation_{name}.nc")
         results[name] = res
 
     speed_tables = thermal_tables(speed_sweep)

@@ -75,15 +75,12 @@ PROFILES = {
 }
 
 
-def save_sweep(sweep, path: Path) -> Path:
-    """Stack a thermal sweep into one npz: scalars as arrays over points, profiles as 2-D arrays."""
-    out = {"x": sweep.x}
-    for key in sweep.points[0]:
-        vals = [np.asarray(p[key]) for p in sweep.points]
-        if all(v.shape == vals[0].shape for v in vals):
-            out[key] = np.stack(vals)
-    np.savez(path, **out)
-    return path
+def save_sweep(sweep, path: Path, fixed: float, title: str = "") -> Path:
+    """Write a thermal sweep as labelled netCDF (:func:`planetherm.validation.sweep_data.sweep_dataset`);
+    ``fixed`` is the sun torque (N·m) of a speed sweep or the sun speed (rad/s) of a torque sweep."""
+    from planetherm.validation.sweep_data import sweep_dataset, write_netcdf
+
+    return write_netcdf(sweep_dataset(sweep, fixed, title), path)
 
 
 def run_pipeline(case, outdir: Path, quick: bool = False, scheduler=None, workers=None,
@@ -132,8 +129,11 @@ def _run(case, outdir, prof, scheduler, workers, case_path, t_start) -> Path:
         with stage(f"thermal chain, FE ({n_points} points)", log):
             speed_sweep, torque_sweep = run_thermal_sweep(case, prof.chain_settings(), cache, speeds,
                                                           prof.torques_n_m, workers=workers, scheduler=scheduler)
-            save_sweep(speed_sweep, outdir / "data" / "thermal_speed.npz")
-            save_sweep(torque_sweep, outdir / "data" / "thermal_torque.npz")
+            sw = case.sweeps
+            save_sweep(speed_sweep, outdir / "data" / "thermal_speed.nc", sw.speed_torque_n_m,
+                       f"thermal chain, condition 1 (sun speed varied), {case.title}")
+            save_sweep(torque_sweep, outdir / "data" / "thermal_torque.nc", sw.torque_speed_rad_per_s,
+                       f"thermal chain, condition 2 (sun torque varied), {case.title}")
         fields = {"reference": None, "files": [], "missing": []}  # the 3D model writes no fields yet
         with stage("FE fields (VTU, XDMF)", log):
             if prof.chain_settings().model == "plane":
@@ -148,8 +148,10 @@ def _run(case, outdir, prof, scheduler, workers, case_path, t_start) -> Path:
         with stage("dynamics (bifurcation diagrams)", log):
             dyn = run_dynamics_stage(case, prof, speed_sweep, torque_sweep, outdir, cache, thermal_points,
                                      scheduler=scheduler, workers=workers)
-            save_sweep(dyn.speed_sweep, outdir / "data" / "thermal_speed_dynamics.npz")
-            save_sweep(dyn.rich_torque_sweep, outdir / "data" / "thermal_torque_rich.npz")
+            save_sweep(dyn.speed_sweep, outdir / "data" / "thermal_speed_dynamics.nc", sw.speed_torque_n_m,
+                       "thermal data of the dynamics over Omega (condition 1 extended to the Omega range)")
+            save_sweep(dyn.rich_torque_sweep, outdir / "data" / "thermal_torque_rich.nc",
+                       dyn.base.sun_speed_from_omega(dyn.omega_rich), "thermal data of the torque sweep at the rich Omega")
         maps = {}
         if prof.map_speeds and prof.map_torques:
             from planetherm.case import rad_per_s_to_rpm

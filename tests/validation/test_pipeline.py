@@ -17,21 +17,21 @@ def quick_run(tmp_path_factory):
 
 
 def test_every_artifact_exists(quick_run):
-    for name in ("report.html", "case.toml", "versions.json", "data/thermal_speed.npz",
-                 "data/thermal_torque.npz", "data/run.json"):
+    for name in ("report.html", "case.toml", "versions.json", "data/thermal_speed.nc", "data/thermal_torque.nc",
+                 "data/thermal_speed_dynamics.nc", "data/thermal_torque_rich.nc", "data/run.json"):
         assert (quick_run / name).is_file(), name
     from planetherm.validation.dynamics_stage import SYSTEM_TITLES
 
     assert len(SYSTEM_TITLES) == 12  # Ω, torque at condition 2's Ω, torque at the rich Ω; original + 3 readings
     for sweep in SYSTEM_TITLES:
-        assert (quick_run / "data" / f"bifurcation_{sweep}.npz").is_file()
+        assert (quick_run / "data" / f"bifurcation_{sweep}.nc").is_file()
         assert (quick_run / "figures" / f"bifurcation_{sweep}.png").is_file()
     pngs = list((quick_run / "figures").glob("*.png"))
     assert len(pngs) >= 14
     for p in pngs:  # vector copies of every figure but the raster FE field maps (fe_*)
         assert p.with_suffix(".svg").is_file() != p.name.startswith("fe_"), p.name
-    with np.load(quick_run / "data" / "thermal_speed.npz", allow_pickle=False) as d:
-        assert d["x"].size == 3 and np.all(np.isfinite(d["T_sun_pitch"]))
+    assert not list((quick_run / "data").glob("thermal_*.npz")) and not list((quick_run / "data").glob("bifurcation_*"
+                                                                                                        ".npz"))
 
 
 def test_report_references_exist_and_is_offline(quick_run):
@@ -116,13 +116,16 @@ def test_quick_run_on_a_dask_cluster_matches_local_processes(tmp_path, quick_run
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
                       dashboard_address=None) as cluster:
         assert main(["run", "--quick", "-o", str(tmp_path), "--scheduler", cluster.scheduler_address]) == 0
+    import xarray as xr
+
     for name in ("thermal_speed", "thermal_torque"):
-        with np.load(quick_run / "data" / f"{name}.npz") as a, np.load(tmp_path / "data" / f"{name}.npz") as b:
-            for key in ("T_sun_pitch", "dj_sp", "kc_pr"):
-                assert np.array_equal(a[key], b[key])
-    with np.load(quick_run / "data" / "bifurcation_omega_physical.npz") as a, \
-            np.load(tmp_path / "data" / "bifurcation_omega_physical.npz") as b:
-        assert np.array_equal(a["lle"], b["lle"]) and np.array_equal(a["strobe"], b["strobe"])
+        with xr.open_dataset(quick_run / "data" / f"{name}.nc", engine="h5netcdf") as a, \
+                xr.open_dataset(tmp_path / "data" / f"{name}.nc", engine="h5netcdf") as b:
+            for key in ("sun_pitch_temperature_k", "sun_planet_backlash_change_m", "planet_ring_stiffness_coupled_n_per_m"):
+                assert np.array_equal(a[key].values, b[key].values)
+    with xr.open_dataset(quick_run / "data" / "bifurcation_omega_physical.nc", engine="h5netcdf") as a, \
+            xr.open_dataset(tmp_path / "data" / "bifurcation_omega_physical.nc", engine="h5netcdf") as b:
+        assert np.array_equal(a["lle"].values, b["lle"].values) and np.array_equal(a["strobe"].values, b["strobe"].values)
 
 
 def test_run_folder_fields_open_in_meshio_with_names_and_units(quick_run):
@@ -134,8 +137,10 @@ def test_run_folder_fields_open_in_meshio_with_names_and_units(quick_run):
 
     index = json.loads((quick_run / "fields" / "fields.json").read_text())
     assert index["units"]["temperature_K"] == "K" and index["units"]["von_mises_stress_Pa"] == "Pa"
-    with np.load(quick_run / "data" / "thermal_speed.npz", allow_pickle=False) as d:
-        t_max = {g: d[f"T_{g}_max"] for g in ("sun", "planet", "ring")}
+    import xarray as xr
+
+    with xr.open_dataset(quick_run / "data" / "thermal_speed.nc", engine="h5netcdf") as d:
+        t_max = {g: d[f"{g}_max_temperature_k"].values for g in ("sun", "planet", "ring")}
     for g in ("sun", "planet", "ring"):
         m = meshio.read(quick_run / "fields" / index["points"]["reference"]["files"][g])
         assert set(m.point_data) == set(FIELD_UNITS)
@@ -171,3 +176,116 @@ def test_run_folder_fields_open_in_meshio_with_names_and_units(quick_run):
     os.umask(mask)
     # what open() gives (0644 under the usual umask 022), not mkstemp's 0600
     assert (quick_run / "report.html").stat().st_mode & 0o777 == 0o666 & ~mask
+
+
+def test_run_data_are_labelled_netcdf_that_open_without_planetherm(quick_run):
+    """data/*.nc (issue 11): plain xarray + h5netcdf read them with planetherm made unimportable;
+    every variable and coordinate has a units attribute; the dimensions are the named ones."""
+    import subprocess
+    import sys
+
+    code = ("import sys, json; sys.modules['planetherm'] = None\n"  # any import of planetherm now fails
+            "import xarray as xr; out = {}\n"
+            "for p in sys.argv[1:]:\n"
+            "    with xr.open_dataset(p, engine='h5netcdf') as ds:\n"
+            "        names = list(ds.data_vars) + list(ds.coords)\n"
+            "        out[p] = {'dims': {k: list(ds[k].dims) for k in names},\n"
+            "                  'no_units': [k for k in names if 'units' not in ds[k].attrs]}\n"
+            "print(json.dumps(out))")
+    files = sorted(str(p) for p in (quick_run / "data").glob("*.nc"))
+    assert len(files) == 4 + 12  # four thermal sweeps, twelve bifurcation diagrams
+    got = json.loads(subprocess.run([sys.executable, "-c", code, *files], check=True, capture_output=True,
+                                    text=True).stdout)
+    for path, info in got.items():
+        assert info["no_units"] == [], path
+        dims = info["dims"]
+        if "/thermal_" in path:
+            assert dims["sun_max_temperature_k"] == ["point"]
+            assert dims["sun_planet_backlash_change_m"] == ["point", "s_sun_planet"]
+            assert dims["planet_ring_contact_temperature_k"] == ["point", "s_planet_ring"]
+            assert dims["ring_profile_delta_t_k"] == ["point", "radius_ring"]
+            assert dims["ring_drive_flank_fe_normal_displacement_m"] == ["point", "flank_radius_ring_drive_flank"]
+            assert dims["sun_planet_te_cos_m"] == ["point", "te_harmonic"]
+        else:
+            sweep = "omega" if "_omega_" in path else "torque"
+            assert dims["lle"] == [sweep] and dims["strobe"] == [sweep, "record", "state"]
+            assert dims["impact_code"] == [sweep, "mesh"] and dims["fractions"] == [sweep, "mesh", "contact_state"]
+            assert dims["characteristic_length_m"] == [] and dims["natural_frequency_rad_per_s"] == []
+
+
+def test_thermal_netcdf_coordinates_and_units(quick_run):
+    # coordinates against the profile and geometry: the quick profile's speeds (rpm) at the
+    # case's condition-1 torque; s from A to E in n_loa = 41 steps (geometry.mesh_geometry)
+    import xarray as xr
+
+    from planetherm import load_case
+    from planetherm.geometry import mesh_geometry
+
+    case = load_case()
+    with xr.open_dataset(quick_run / "data" / "thermal_speed.nc", engine="h5netcdf") as ds:
+        assert np.allclose(ds["sun_speed_rpm"].values, [1000.0, 5000.0, 20000.0], rtol=1e-12)
+        assert np.allclose(ds["sun_speed_rad_per_s"].values, np.array([1000.0, 5000.0, 20000.0]) * np.pi / 30, rtol=1e-12)
+        assert np.all(ds["sun_torque_n_m"].values == case.sweeps.speed_torque_n_m)
+        assert ds["sun_speed_rad_per_s"].attrs["units"] == "rad/s" and ds["sun_max_temperature_k"].attrs["units"] == "K"
+        assert ds["sun_planet_backlash_change_m"].attrs["units"] == "m"
+        assert ds["sun_planet_stiffness_coupled_n_per_m"].attrs["units"] == "N/m"
+        for mesh in ("sun_planet", "planet_ring"):
+            g = mesh_geometry(case.gearset, mesh)
+            s = ds[f"s_{mesh}"]
+            assert s.attrs["units"] == "m" and s.size == 41
+            assert s.values[0] == pytest.approx(g.s_a_m, rel=1e-12) and s.values[-1] == pytest.approx(g.s_e_m, rel=1e-12)
+    with xr.open_dataset(quick_run / "data" / "thermal_torque.nc", engine="h5netcdf") as ds:
+        assert np.allclose(ds["sun_torque_n_m"].values, [100.0, 230.0, 360.0], rtol=1e-12)
+        assert np.allclose(ds["sun_speed_rad_per_s"].values, case.sweeps.torque_speed_rad_per_s, rtol=1e-12)
+
+
+def test_dynamics_scales_beside_every_diagram_equal_the_hand_values(quick_run):
+    """b_c and ω_n of docs/model.md §9 by hand from the reference case, in every diagram file.
+
+    b_c: the sun–planet half backlash of the cold design. Unshifted gears at the standard centre
+    distance: s = p/2 − A_s at the reference circle, and the base-circle backlash
+    j_bn = p_b − s_b1 − s_b2 + 2(r_b1 + r_b2) inv α (ISO 21771) reduces to
+    j_bn = (A_s,sun + A_s,planet) cos α, so b_c = j_bn / 2 = 0.05 mm · cos 20° = 46.98 µm.
+    ω_n = √(k̄/m_e): m_e = m_s m_p/(m_s + m_p), m = I/r_b², I = ½ ρ π b (r⁴ − r_bore⁴) of a disc
+    bore → pitch radius (the model's masses, docs/model.md §9), r_b = r cos α; k̄ the cold
+    sun–planet cycle-mean mesh stiffness, read from the thermal data file (checked against
+    ISO 6336-1 in test_chain_reference_values.py).
+    """
+    import math
+
+    import xarray as xr
+
+    from planetherm import load_case
+    from planetherm.validation.dynamics_stage import SYSTEM_TITLES
+
+    gs, mat = load_case().gearset, load_case().material
+    alpha = math.radians(20.0)
+    b_c = (0.05e-3 + 0.05e-3) * math.cos(alpha) / 2
+    assert b_c == pytest.approx(46.98e-6, rel=1e-3)
+
+    def disc_mass(z, bore_m):
+        r = 2.0e-3 * z / 2
+        inertia = 0.5 * 7850.0 * math.pi * 30.0e-3 * (r ** 4 - bore_m ** 4)
+        return inertia / (r * math.cos(alpha)) ** 2
+
+    m_s, m_p = disc_mass(24, 10.0e-3), disc_mass(36, 14.0e-3)
+    m_e = m_s * m_p / (m_s + m_p)
+    assert (gs.module_m, gs.face_width_m, mat.density_kg_per_m3) == (2.0e-3, 30.0e-3, 7850.0)  # the values used
+    with xr.open_dataset(quick_run / "data" / "thermal_speed.nc", engine="h5netcdf") as ds:
+        k_cold = ds["sun_planet_stiffness_cold_n_per_m"].values
+    assert np.allclose(k_cold, k_cold[0], rtol=1e-12)  # cold: the same at every operating point
+    w_n = math.sqrt(k_cold[0] / m_e)
+    for name in SYSTEM_TITLES:
+        with xr.open_dataset(quick_run / "data" / f"bifurcation_{name}.nc", engine="h5netcdf") as ds:
+            assert float(ds["characteristic_length_m"]) == pytest.approx(b_c, rel=1e-9), name
+            assert float(ds["equivalent_mass_kg"]) == pytest.approx(m_e, rel=1e-9), name
+            assert float(ds["natural_frequency_rad_per_s"]) == pytest.approx(w_n, rel=1e-9), name
+            assert ds.attrs["characteristic_length_m"] == pytest.approx(b_c, rel=1e-9)
+            assert float(ds["force_scale_n"]) == pytest.approx(k_cold[0] * b_c, rel=1e-9)
+            assert np.allclose(ds["lle_per_s"].values, ds["lle"].values * w_n, rtol=1e-12, equal_nan=True)
+            if name.startswith("omega_"):
+                # Ω → sun speed: ω_s = Ω ω_n (1 + z_r/z_s)/z_r (model.md §1, §9)
+                om = ds["omega"].values
+                assert np.allclose(ds["sun_speed_rad_per_s"].values, om * w_n * (1 + 96 / 24) / 96, rtol=1e-9)
+            if name.endswith("_original"):  # the original system keeps the cold half backlash b_c
+                assert np.allclose(ds["half_backlash_dimensionless"].values[:, 0], 1.0, rtol=1e-9)
