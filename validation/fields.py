@@ -15,7 +15,10 @@ Fields at the mesh vertices (plane model, z = 0; the planet is the one modelled 
 ``stress_zz_Pa``, ``von_mises_stress_Pa`` (vertex averages, :meth:`ThermoelasticSolution.nodal_stress`);
 coordinates in m. With the pipeline's one-pitch sector models (cyclic symmetry) the sector's
 fields are turned round to the whole gear (vectors and the in-plane stress tensor rotated with
-it); the nodes on the cuts then appear twice. Values are stored as float32 (7 significant digits: 2e-5 K at 350 K), enough
+it); the nodes on the cuts then appear twice. With ``--model 3d`` (whole gears extruded over the
+face width, :mod:`planetherm.validation.model3d`) the files hold the 3D fields on tetrahedra:
+the same names, ``displacement_m`` with its u_z, and the two further shear stresses
+``stress_yz_Pa`` and ``stress_xz_Pa`` (:data:`FIELD_UNITS_3D`). Values are stored as float32 (7 significant digits: 2e-5 K at 350 K), enough
 for pictures and probes and a quarter of the size of float64 over a sweep.
 
 The thermal chain runs in worker processes and is cached; :class:`FieldSink` is the hook it calls
@@ -31,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["FIELD_UNITS", "FIELDS_STAGE", "MESH_STAGE", "FieldSink", "field_arrays", "store_fields",
+__all__ = ["FIELD_UNITS", "FIELD_UNITS_3D", "FIELDS_STAGE", "MESH_STAGE", "FieldSink", "field_arrays", "store_fields",
            "load_fields", "write_run_fields", "points_of_interest", "GEARS"]
 
 GEARS = ("sun", "planet", "ring")
@@ -42,18 +45,30 @@ FIELD_UNITS = {
     "stress_xx_Pa": "Pa", "stress_yy_Pa": "Pa", "stress_xy_Pa": "Pa", "stress_zz_Pa": "Pa",
     "von_mises_stress_Pa": "Pa",
 }
+# the 3D model (--model 3d) adds the two out-of-plane shear stresses
+FIELD_UNITS_3D = {**FIELD_UNITS, "stress_yz_Pa": "Pa", "stress_xz_Pa": "Pa"}
 _STRESS_NAMES = {"sxx": "stress_xx_Pa", "syy": "stress_yy_Pa", "sxy": "stress_xy_Pa",
-                 "szz": "stress_zz_Pa", "von_mises": "von_mises_stress_Pa"}
+                 "szz": "stress_zz_Pa", "syz": "stress_yz_Pa", "sxz": "stress_xz_Pa",
+                 "von_mises": "von_mises_stress_Pa"}
+_CELLS = {3: "triangle", 4: "tetra"}  # vertices per cell -> meshio cell type
+
+
+def _solutions(heat, elastic):
+    """The FE solutions themselves: the 3D model's width views
+    (:mod:`planetherm.validation.model3d`) carry theirs in ``solution``."""
+    return getattr(heat, "solution", heat), getattr(elastic, "solution", elastic)
 
 
 def field_arrays(heat, elastic) -> dict:
-    """Nodal fields of one gear (names of :data:`FIELD_UNITS`, float32, shape (n,) or (n, 3));
-    ``temperature_rise_K`` is above the strain-free temperature of ``elastic`` (its ``t_ref``)."""
+    """Nodal fields of one gear (names of :data:`FIELD_UNITS`, or :data:`FIELD_UNITS_3D` for a 3D
+    solution; float32, shape (n,) or (n, 3)); ``temperature_rise_K`` is above the strain-free
+    temperature of ``elastic`` (its ``t_ref``)."""
+    heat, elastic = _solutions(heat, elastic)
     t = np.asarray(heat.nodal_temperature, dtype=float)
     reference_temperature_k = elastic.t_ref
     u = np.asarray(elastic.nodal_displacement, dtype=float)
-    out = {"temperature_K": t, "temperature_rise_K": t - float(reference_temperature_k),
-           "displacement_m": np.column_stack([u[0], u[1], np.zeros_like(u[0])])}
+    disp = u.T if u.shape[0] == 3 else np.column_stack([u[0], u[1], np.zeros_like(u[0])])  # plane: u_z = 0
+    out = {"temperature_K": t, "temperature_rise_K": t - float(reference_temperature_k), "displacement_m": disp}
     for name, value in elastic.nodal_stress().items():
         out[_STRESS_NAMES[name]] = np.asarray(value)
     return {k: v.astype(np.float32) for k, v in out.items()}
@@ -63,8 +78,8 @@ class FieldSink:
     """The ``fields`` hook of :func:`planetherm.validation.thermal_chain.thermal_chain`.
 
     Called as ``sink(gear, heat_solution, elastic_solution, material)`` once per gear; keeps the
-    nodal fields (``arrays``, keys ``"<gear>.<field>"``) and the vertices and triangles of each
-    mesh (``meshes``).
+    nodal fields (``arrays``, keys ``"<gear>.<field>"``) and the vertices and cells of each mesh
+    (``meshes``: triangles of a plane model, tetrahedra of the 3D one).
     """
 
     def __init__(self, copies: dict | None = None):
@@ -74,15 +89,16 @@ class FieldSink:
 
     def __call__(self, gear, heat, elastic, material) -> None:
         data = field_arrays(heat, elastic)
-        mesh = heat.mesh
+        mesh = _solutions(heat, elastic)[0].mesh
         nv = mesh.nvertices
         p, t = mesh.p[:, :nv].T, mesh.t.T.astype(np.int64)
         n = int(self.copies.get(gear, 1))
-        if n > 1:  # a one-pitch sector (cyclic symmetry): rotate it round to the whole gear
+        if n > 1:  # a one-pitch plane sector (cyclic symmetry): rotate it round to the whole gear
             p, t, data = _whole_gear(p, t, data, n)
         for name, value in data.items():
             self.arrays[f"{gear}.{name}"] = value
-        self.meshes[gear] = {"points_m": np.ascontiguousarray(p), "triangles": np.ascontiguousarray(t)}
+        cells = "triangles" if t.shape[1] == 3 else "tetra"
+        self.meshes[gear] = {"points_m": np.ascontiguousarray(p), cells: np.ascontiguousarray(t)}
 
 
 def _whole_gear(p, t, data, n):
@@ -107,7 +123,12 @@ def _whole_gear(p, t, data, n):
 
 
 def _mesh_inputs(case, settings) -> dict:
-    return {"gearset": case.gearset, "size_factor": settings.size_factor, "order": settings.order}
+    # a sector turned round has its cut nodes twice, the whole gear once: not the same vertices
+    out = {"gearset": case.gearset, "size_factor": settings.size_factor, "order": settings.order,
+           "sector": bool(getattr(settings, "sector", True))}
+    if getattr(settings, "model", "plane") == "3d":  # the extruded mesh
+        out.update(model="3d", layers=settings.layers)
+    return out
 
 
 def store_fields(cache, key: str, case, settings, sink: FieldSink) -> None:
@@ -121,17 +142,18 @@ def store_fields(cache, key: str, case, settings, sink: FieldSink) -> None:
 
 
 def load_fields(cache, key: str, case, settings) -> dict | None:
-    """``{gear: (points (n, 3) m, triangles (m, 3), {field: values})}`` from the cache, or None."""
+    """``{gear: (points (n, 3) m, cells (m, 3) triangles or (m, 4) tetrahedra, {field: values})}``
+    from the cache, or None."""
     data = cache.load(FIELDS_STAGE, key)
     mesh = cache.load(MESH_STAGE, cache.key(MESH_STAGE, _mesh_inputs(case, settings)))
     if data is None or mesh is None:
         return None
     out = {}
     for g in GEARS:
-        p2 = mesh[f"{g}.points_m"]
-        points = np.column_stack([p2, np.zeros(len(p2))])
-        out[g] = (points, mesh[f"{g}.triangles"],
-                  {name: data[f"{g}.{name}"] for name in FIELD_UNITS if f"{g}.{name}" in data})
+        p = mesh[f"{g}.points_m"]
+        points = np.column_stack([p, np.zeros(len(p))]) if p.shape[1] == 2 else p
+        cells = mesh[f"{g}.triangles"] if f"{g}.triangles" in mesh else mesh[f"{g}.tetra"]
+        out[g] = (points, cells, {name: data[f"{g}.{name}"] for name in FIELD_UNITS_3D if f"{g}.{name}" in data})
     return out
 
 
@@ -174,7 +196,9 @@ def write_run_fields(case, settings, cache, speed_sweep, torque_sweep, outdir) -
 
     folder = Path(outdir) / "fields"
     folder.mkdir(parents=True, exist_ok=True)
-    files, missing, index = [], [], {"units": FIELD_UNITS, "coordinates": "m", "points": {}, "series": {}}
+    solid = getattr(settings, "model", "plane") == "3d"
+    files, missing, index = [], [], {"units": FIELD_UNITS_3D if solid else FIELD_UNITS, "coordinates": "m",
+                                     "model": "3d" if solid else "plane", "points": {}, "series": {}}
 
     def get(op):
         return load_fields(cache, field_key(case, op, settings, cache), case, settings)
@@ -190,7 +214,7 @@ def write_run_fields(case, settings, cache, speed_sweep, torque_sweep, outdir) -
         index["points"][name] = {"speed_rpm": op.speed_rpm, "torque_n_m": op.sun_torque_n_m, "files": {}}
         for g, (points, tri, data) in f.items():
             path = folder / f"{g}_{_label(op)}.vtu"
-            meshio.write(path, meshio.Mesh(points, [("triangle", tri)], point_data=data), file_format="vtu")
+            meshio.write(path, meshio.Mesh(points, [(_CELLS[tri.shape[1]], tri)], point_data=data), file_format="vtu")
             files.append(path)
             index["points"][name]["files"][g] = path.name
     for sweep, time_name in ((speed_sweep, "sun speed (rpm)"), (torque_sweep, "sun torque (N·m)")):
@@ -209,7 +233,7 @@ def write_run_fields(case, settings, cache, speed_sweep, torque_sweep, outdir) -
             os.chdir(path.parent)
             try:
                 with meshio.xdmf.TimeSeriesWriter(path) as writer:
-                    writer.write_points_cells(points, [("triangle", tri)])
+                    writer.write_points_cells(points, [(_CELLS[tri.shape[1]], tri)])
                     for t, f in pts:
                         writer.write_data(t, point_data=f[g][2])
             finally:

@@ -134,10 +134,8 @@ def _run(case, outdir, prof, scheduler, workers, case_path, t_start) -> Path:
                        f"thermal chain, condition 1 (sun speed varied), {case.title}")
             save_sweep(torque_sweep, outdir / "data" / "thermal_torque.nc", sw.torque_speed_rad_per_s,
                        f"thermal chain, condition 2 (sun torque varied), {case.title}")
-        fields = {"reference": None, "files": [], "missing": []}  # the 3D model writes no fields yet
         with stage("FE fields (VTU, XDMF)", log):
-            if prof.chain_settings().model == "plane":
-                fields = write_run_fields(case, prof.chain_settings(), cache, speed_sweep, torque_sweep, outdir)
+            fields = write_run_fields(case, prof.chain_settings(), cache, speed_sweep, torque_sweep, outdir)
             if fields["missing"]:
                 log.warning("FE fields missing from the cache for %s", ", ".join(fields["missing"]))
 
@@ -171,7 +169,9 @@ def _run(case, outdir, prof, scheduler, workers, case_path, t_start) -> Path:
             sens = reference_point_sensitivity(case, sens_settings, cache, lambda c, ops: run_thermal_points(
                 c, sens_settings, cache, ops, workers=workers, scheduler=scheduler, desc="sensitivity (FE)"))
         with stage("figures and report", log):  # inside: the report's models warn once, too
-            field_figs = field_figures(case, fields["reference"], outdir / "figures")
+            # the field maps draw the plane models (3D fields: in ParaView, fields/)
+            plane = prof.chain_settings().model == "plane"
+            field_figs = field_figures(case, fields["reference"] if plane else None, outdir / "figures")
             elapsed = time.perf_counter() - t_start
             report = write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir, elapsed, sensitivity=sens,
                                   maps=maps, model_warnings=validity.messages(), field_figures=field_figs)

@@ -76,24 +76,19 @@ def thermal_point(case, op: OperatingPoint, settings: ChainSettings, cache: Cach
     """One cached chain run; ``meshes_fn()`` builds the meshes only on a cache miss.
 
     A result with a NaN or infinite value is neither cached nor returned: :class:`InputError`
-    names the operating point and the first non-finite results. The FE fields of the run go to
-    the cache beside the result (:mod:`.fields`). A cached entry in another flat format is
+    names the operating point and the first non-finite results. The FE fields of the run (plane
+    or 3D) go to the cache beside the result (:mod:`.fields`). A cached entry in another flat format is
     recomputed (:func:`~planetherm.validation.chain_result.from_flat`).
     """
-    plane = getattr(settings, "model", "plane") == "plane"
-
     def compute():
-        sink = None
-        if plane:
-            sink = FieldSink(copies={g: case.gearset.teeth(g) for g in ("sun", "planet", "ring")}
-                             if getattr(settings, "sector", False) else None)
+        sink = FieldSink(copies={g: case.gearset.teeth(g) for g in ("sun", "planet", "ring")}
+                         if getattr(settings, "sector", False) else None)
         res = finite_result(thermal_chain(case, op, meshes_fn(), settings, fields=sink), "thermal chain", op)
-        if sink is not None:
-            store_fields(cache, field_key(case, op, settings, cache), case, settings, sink)
+        store_fields(cache, field_key(case, op, settings, cache), case, settings, sink)
         return to_flat(res)
 
     key = cache.key("thermal_chain", _inputs(case, op, settings), version=CHAIN_VERSION)
-    if plane and cache.enabled and not cache.paths(FIELDS_STAGE, field_key(case, op, settings, cache))[1].exists():
+    if cache.enabled and not cache.paths(FIELDS_STAGE, field_key(case, op, settings, cache))[1].exists():
         # a result cached before its FE fields were kept: compute both again
         cache.remove("thermal_chain", key)
     flat = cache.get_or_compute("thermal_chain", _inputs(case, op, settings), compute, version=CHAIN_VERSION)
@@ -239,8 +234,7 @@ def _cached(case, op, settings, cache):
     if cache.root is None:
         return None
     key = cache.key("thermal_chain", _inputs(case, op, settings), version=CHAIN_VERSION)
-    if getattr(settings, "model", "plane") == "plane" and \
-            not cache.paths(FIELDS_STAGE, field_key(case, op, settings, cache))[1].exists():
+    if not cache.paths(FIELDS_STAGE, field_key(case, op, settings, cache))[1].exists():
         return None  # a result cached without its FE fields is computed again
     flat = cache.load("thermal_chain", key)
     try:

@@ -101,3 +101,43 @@ def test_compare_report_shows_the_three_models(models, case, cache_dir, tmp_path
     assert ChainSettings(model="3d", sector=False).model == "3d"
     with pytest.raises(InputError, match="sector"):  # no 3D sector models yet
         ChainSettings(model="3d")
+
+
+def test_3d_chain_writes_3d_fields_that_open_in_meshio(models, case, cache_dir, tmp_path):
+    """--model 3d leaves VTU and XDMF fields like the plane chain (issue 11): tetrahedra, the
+    names of FIELD_UNITS_3D, the chain's own maximum temperature, T − T_ref, a von Mises that is
+    the one of its six stress components (labels not swapped) and an axial displacement."""
+    import meshio
+
+    from planetherm.validation.fields import FIELD_UNITS_3D, write_run_fields
+    from planetherm.validation.thermal_sweep import ThermalSweep
+
+    solid = models[2]
+    settings = ChainSettings(size_factor=3.0, model="3d", layers=2, ring_mounting="clamped", sector=False)
+    op = case.operating_point  # 5000 rpm, 100 N·m: condition 1's torque and condition 2's speed
+    assert (op.sun_speed_rad_per_s, op.sun_torque_n_m) == (case.sweeps.torque_speed_rad_per_s,
+                                                           case.sweeps.speed_torque_n_m)
+    speed = ThermalSweep("speed", np.array([op.sun_speed_rad_per_s]), (solid,))
+    torque = ThermalSweep("torque", np.array([op.sun_torque_n_m]), (solid,))
+    out = write_run_fields(case, settings, Cache(cache_dir), speed, torque, tmp_path)
+    assert out["missing"] == []
+    for g in GEARS:
+        m = meshio.read(tmp_path / "fields" / f"{g}_5000rpm_100Nm.vtu")
+        assert [c.type for c in m.cells] == ["tetra"] and m.points.shape[1] == 3
+        assert set(m.point_data) == set(FIELD_UNITS_3D)
+        assert len(m.points) == solid.gears[g].fe3d_nodes
+        t = m.point_data["temperature_K"].astype(float)
+        t_max = solid.gears[g].max_temperature_k
+        assert abs(t.max() - t_max) < 1e-3 * t_max                      # K, float32 storage
+        assert np.allclose(m.point_data["temperature_rise_K"], t - 293.15, atol=1e-3)  # T_ref 20 °C
+        u = m.point_data["displacement_m"].astype(float)
+        assert u.shape == (len(m.points), 3) and np.max(np.abs(u[:, 2])) > 1e-3 * np.max(np.abs(u))  # u_z ≠ 0
+        s = {k: m.point_data[f"stress_{k}_Pa"].astype(float) for k in ("xx", "yy", "zz", "xy", "yz", "xz")}
+        vm = np.sqrt(0.5 * ((s["xx"] - s["yy"]) ** 2 + (s["yy"] - s["zz"]) ** 2 + (s["zz"] - s["xx"]) ** 2)
+                     + 3 * (s["xy"] ** 2 + s["yz"] ** 2 + s["xz"] ** 2))
+        assert np.allclose(m.point_data["von_mises_stress_Pa"], vm, rtol=1e-4, atol=1e-3 * vm.max())
+        with meshio.xdmf.TimeSeriesReader(tmp_path / "fields" / f"{g}_speed_sweep.xdmf") as reader:
+            points, cells = reader.read_points_cells()
+            assert len(points) == len(m.points) and cells[0].type == "tetra"
+            t_series, pd, _ = reader.read_data(0)
+            assert t_series == pytest.approx(5000.0) and set(pd) == set(FIELD_UNITS_3D)
