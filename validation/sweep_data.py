@@ -217,4 +217,10 @@ def bifurcation_dataset(result, factory, name: str, title: str = ""):
 
 def write_netcdf(ds, path):
     """Write ``ds`` to ``path`` as netCDF-4 (engine h5netcdf), atomically, mode 0644."""
-    return write_atomic(path, bytes(ds.to_netcdf(engine=ENGINE)))
+    import dask
+
+    # the data are in memory: with a Dask client active (--scheduler) xarray would otherwise ask
+    # the cluster for a write lock named after the in-memory buffer, which the cluster refuses
+    with dask.config.set(scheduler="synchronous"):
+        data = bytes(ds.to_netcdf(engine=ENGINE))
+    return write_atomic(path, data)
