@@ -101,6 +101,12 @@ def sweep_dataset(sweep, fixed: float, title: str = ""):
                              _attrs(spec))
                 continue
             dim = axes[axis][0].format(**names)
+            shapes = {np.shape(v) for v in values}
+            if len(shapes) > 1:
+                from planetherm.errors import InputError
+
+                raise InputError(f"sweep points' {var}", sorted(shapes), "one shape at every point (one FE mesh "
+                                 "and the same settings for all points of a sweep)")
             rows = np.vstack([np.asarray(v, float) for v in values])
             if spec.name in coord_fields:
                 if np.all(rows == rows[0]):  # the same mesh at every point: a dimension coordinate
