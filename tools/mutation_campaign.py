@@ -98,7 +98,7 @@ MUTANTS = [
     ("validation", "validation/thermal_chain.py", "        t_contact_oil = float(np.mean(list(bulk.values())))", "        t_contact_oil = t_oil", "chain: friction at the inlet temperature only"),
     ("validation", "validation/pipeline_report.py", 'out.append(cl.check_b2({"speed": (_dj_max(speed_sweep, "sp"), _dj_max(speed_sweep, "pr")),',
      'out.append(cl.check_b2({"speed": (_dj_max(speed_sweep, "pr"), _dj_max(speed_sweep, "sp")),', "B2: SP and PR swapped"),
-    ("validation", "validation/pipeline_report.py", 'return "kc" if reading == "study" else "km_hot"', 'return "kc"', "K1/K2 read k_c under every reading"),
+    ("validation", "validation/pipeline_report.py", "return lambda r: r.mesh(short).stiffness_hot_n_per_m", "return lambda r: r.mesh(short).stiffness_coupled_n_per_m", "K1/K2 read k_c under every reading"),
     ("validation", "validation/pipeline_report.py", "cl.check_n4(x, o_lle, ot.lle_per_period, LLE_CHAOS_PER_PERIOD)", "cl.check_n4(x, ot.lle_per_period, o_lle, LLE_CHAOS_PER_PERIOD)", "N4: original and thermal swapped"),
     ("validation", "validation/pipeline_report.py", 'ring.analytic_normal_displacement_m[order],', 'ring.analytic_held_normal_displacement_m[order],', "D1 fed the held ring instead of the study's free ring"),
 ]
