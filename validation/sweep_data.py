@@ -171,8 +171,10 @@ def bifurcation_dataset(result, factory, name: str, title: str = ""):
     half = np.array([[getattr(p, m).backlash_per_planet(p.n_planets)[0] for m in meshes]
                      for p in params], float).reshape(len(values), 2)
     speed = np.array([p.sun_speed_from_omega() for p in params], float)
-    labels = list(result.labels) or [f"y{i}" for i in range(np.asarray(result.strobe).shape[-1])]
-    strobe = np.asarray(result.strobe, float).reshape(len(values), -1, len(labels))
+    strobe = np.asarray(result.strobe, float)
+    labels = list(result.labels) or [f"y{i}" for i in range(strobe.shape[-1] if strobe.ndim == 3 else 0)]
+    if strobe.ndim != 3:  # an empty sweep (an Ω range cut to nothing): no recorded points
+        strobe = strobe.reshape(len(values), 0, len(labels))
     one = {"units": "1"}
     data = {
         "strobe": (("value", "record", "state"), strobe,
