@@ -207,7 +207,7 @@ class ChainResult:
     iterations: int = _q("1", "iterations", doc="analytic-FE loop iterations")
     loop_change_k: float = _q("K", "loop_change_k", doc="last change of the flank bulk temperatures")
     oil_temperature_k: float = _q("K", "oil_temperature_k", doc="contact-oil temperature")
-    reference: ReferenceState = None
+    reference: ReferenceState
     gears: Mapping[str, GearResult] = field(default_factory=dict)
     meshes: Mapping[str, MeshResult] = field(default_factory=dict)
 

@@ -47,12 +47,19 @@ run_pipeline(case, Path(sys.argv[2]), profile=prof, workers=int(sys.argv[1]))
 
 
 def _data(folder):
+    """Every variable and coordinate of the run's labelled data files (data/*.nc)."""
+    import xarray as xr
+
     out = {}
     for name in sorted(os.listdir(folder / "data")):
-        if name.endswith(".npz"):
-            with np.load(folder / "data" / name, allow_pickle=False) as d:
-                out.update({f"{name}:{k}": d[k] for k in d.files})
+        if name.endswith(".nc"):
+            with xr.open_dataset(folder / "data" / name, engine="h5netcdf") as d:
+                out.update({f"{name}:{k}": d[k].values for k in list(d.data_vars) + list(d.coords)})
     return out
+
+
+def _same(a, b):
+    return np.array_equal(a, b, equal_nan=a.dtype.kind in "fc")
 
 
 @pytest.mark.slow
@@ -68,8 +75,8 @@ def test_run_killed_five_times_resumes_bit_identical(tmp_path):
     ref1, ref2, got = (_data(tmp_path / n) for n in ("one", "two", "killed"))
     assert set(got) == set(ref1) == set(ref2) and len(got) > 20
     for k in got:
-        assert np.array_equal(got[k], ref1[k], equal_nan=True), k
-        assert np.array_equal(got[k], ref2[k], equal_nan=True), k
+        assert _same(got[k], ref1[k]), k
+        assert _same(got[k], ref2[k]), k
 
 
 def test_two_runs_cannot_share_an_output_folder(tmp_path):
