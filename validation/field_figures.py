@@ -141,9 +141,14 @@ def set_temperature_map(gearset, fields: dict, outdir, stem: str = "fe_set_tempe
 
 
 def field_figures(case, fields, outdir) -> dict | None:
-    """The three field figures at the reference point, or None without fields."""
+    """The three field figures at the reference point, or None without fields; the fields of the
+    3D model are drawn at mid face width (:func:`planetherm.validation.fields.mid_plane`)."""
+    from planetherm.validation.fields import mid_plane
+
     if fields is None:
         return None
+    solid = any(cells.shape[1] == 4 for _, cells, _ in fields.values())
+    fields = mid_plane(fields)
     sw = case.sweeps
     from planetherm.case import rad_per_s_to_rpm
 
@@ -152,7 +157,7 @@ def field_figures(case, fields, outdir) -> dict | None:
             "deformed": deformed_maps(fields, outdir, title=f"FE thermal deformation at {at}"),
             "set": set_temperature_map(case.gearset, fields, outdir,
                                        title=f"The set in mesh position at {at}, FE temperature"),
-            "at": at}
+            "at": at, "model": "3D FE model at mid face width" if solid else "plane FE model"}
 
 
 def add_field_section(rep, figs) -> None:
@@ -160,14 +165,15 @@ def add_field_section(rep, figs) -> None:
     if not figs:
         return
     rep.section("FE fields at the reference point")
-    rep.text(f"Temperature and thermal deformation of each gear's plane FE model at {figs['at']}. The "
+    rep.text(f"Temperature and thermal deformation of each gear's {figs.get('model', 'plane FE model')} at "
+             f"{figs['at']}. The "
              "fields of every operating point are in fields/: VTU files at the reference point and the "
              "hottest point of each condition, and one XDMF time series per gear and condition "
              "(open either in ParaView; names and units in fields/fields.json).")
     rep.figure(figs["temperature"], "FE temperature of sun, planet and ring (°C); the heat enters at the "
                "loaded flanks.")
     rep.figure(figs["deformed"], "Deformed shape (displacement magnified by the factor in each title; grey: "
-               "undeformed outline), coloured by the displacement magnitude (µm). Sun and planet free "
+               "undeformed outline), coloured by the in-plane displacement magnitude (µm). Sun and planet free "
                "(rigid motion removed); the ring's outer wall held by the housing, which grows with its own "
                "temperature ([thermal_state]).")
     rep.figure(figs["set"], "The meshed set in mesh position coloured by FE temperature on one scale (°C); "

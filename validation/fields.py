@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["FIELD_UNITS", "FIELD_UNITS_3D", "FIELDS_STAGE", "MESH_STAGE", "FieldSink", "field_arrays", "store_fields",
+__all__ = ["mid_plane", "FIELD_UNITS", "FIELD_UNITS_3D", "FIELDS_STAGE", "MESH_STAGE", "FieldSink", "field_arrays", "store_fields",
            "load_fields", "write_run_fields", "points_of_interest", "GEARS"]
 
 GEARS = ("sun", "planet", "ring")
@@ -154,6 +154,28 @@ def load_fields(cache, key: str, case, settings) -> dict | None:
         points = np.column_stack([p, np.zeros(len(p))]) if p.shape[1] == 2 else p
         cells = mesh[f"{g}.triangles"] if f"{g}.triangles" in mesh else mesh[f"{g}.tetra"]
         out[g] = (points, cells, {name: data[f"{g}.{name}"] for name in FIELD_UNITS_3D if f"{g}.{name}" in data})
+    return out
+
+
+def mid_plane(fields: dict) -> dict:
+    """Fields of :func:`load_fields` on a plane: unchanged for a plane model; for the 3D model the
+    node layer nearest mid face width (z = b/2 exactly with an even number of layers; the
+    extruded mesh holds its nodes layer by layer, :func:`planetherm.geometry.mesh3d.extrude`),
+    with the triangles of that layer (the tetrahedra's faces in it) and its nodes' values."""
+    out = {}
+    for g, (points, cells, data) in fields.items():
+        if cells.shape[1] == 3:
+            out[g] = (points, cells, data)
+            continue
+        z = points[:, 2]
+        layers = np.unique(z)
+        zk = layers[np.argmin(np.abs(layers - 0.5 * (layers[0] + layers[-1])))]
+        on = z == zk
+        faces = np.vstack([cells[:, [0, 1, 2]], cells[:, [0, 1, 3]], cells[:, [0, 2, 3]], cells[:, [1, 2, 3]]])
+        tri = np.unique(np.sort(faces[np.all(on[faces], axis=1)], axis=1), axis=0)
+        index = np.full(len(z), -1, dtype=np.int64)
+        index[on] = np.arange(int(on.sum()))
+        out[g] = (points[on], index[tri], {k: v[on] for k, v in data.items()})
     return out
 
 

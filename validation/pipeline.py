@@ -169,9 +169,7 @@ def _run(case, outdir, prof, scheduler, workers, case_path, t_start) -> Path:
             sens = reference_point_sensitivity(case, sens_settings, cache, lambda c, ops: run_thermal_points(
                 c, sens_settings, cache, ops, workers=workers, scheduler=scheduler, desc="sensitivity (FE)"))
         with stage("figures and report", log):  # inside: the report's models warn once, too
-            # the field maps draw the plane models (3D fields: in ParaView, fields/)
-            plane = prof.chain_settings().model == "plane"
-            field_figs = field_figures(case, fields["reference"] if plane else None, outdir / "figures")
+            field_figs = field_figures(case, fields["reference"], outdir / "figures")
             elapsed = time.perf_counter() - t_start
             report = write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir, elapsed, sensitivity=sens,
                                   maps=maps, model_warnings=validity.messages(), field_figures=field_figs)

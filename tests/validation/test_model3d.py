@@ -141,3 +141,29 @@ def test_3d_chain_writes_3d_fields_that_open_in_meshio(models, case, cache_dir, 
             assert len(points) == len(m.points) and cells[0].type == "tetra"
             t_series, pd, _ = reader.read_data(0)
             assert t_series == pytest.approx(5000.0) and set(pd) == set(FIELD_UNITS_3D)
+
+
+def test_3d_reference_fields_are_drawn_at_mid_face_width(models, case, cache_dir, tmp_path):
+    # the report's field maps of a 3D run: the node layer at z = b/2 (2 layers, cosine grading:
+    # z = 0, b/2, b) is a copy of the plane mesh, the same nodes and triangles as the plane
+    # whole-gear mesh of the size factor (reference: build_meshes, independent of the 3D model)
+    from planetherm.validation.field_figures import field_figures
+    from planetherm.validation.fields import load_fields, mid_plane
+    from planetherm.validation.thermal_sweep import build_meshes, field_key
+
+    settings = ChainSettings(size_factor=3.0, model="3d", layers=2, ring_mounting="clamped", sector=False)
+    cache = Cache(cache_dir)
+    fields = load_fields(cache, field_key(case, case.operating_point, settings, cache), case, settings)
+    plane = build_meshes(case.gearset, 3.0)
+    mid = mid_plane(fields)
+    for g in GEARS:
+        p, tri, data = mid[g]
+        assert np.allclose(p[:, 2], case.gearset.face_width_m / 2, rtol=0, atol=1e-12)
+        assert len(p) == plane[g].nvertices and len(tri) == plane[g].t.shape[1]
+        assert np.allclose(np.sort(p[:, 0]), np.sort(plane[g].p[0]), rtol=0, atol=1e-12)
+        # the slice's values are the 3D field's at those nodes: within the volume's range
+        t_all = fields[g][2]["temperature_K"]
+        assert t_all.min() <= data["temperature_K"].min() and data["temperature_K"].max() <= t_all.max()
+    figs = field_figures(case, fields, tmp_path)
+    assert figs["model"] == "3D FE model at mid face width"
+    assert all(figs[k].stat().st_size > 10_000 for k in ("temperature", "deformed", "set"))
