@@ -84,6 +84,7 @@ def run_operating_maps(case, base, speeds_rpm, torques_n_m, thermal_points, outd
     """Operating maps {"original", reading...} on ``speeds_rpm`` × ``torques_n_m``, with figures."""
     from planetherm.dynamics.map_plots import plot_operating_map
     from planetherm.validation.progress import progress
+    from planetherm.validation.sweep_data import operating_map_dataset, write_netcdf
 
     speeds = np.asarray([rpm_to_rad_per_s(n) for n in speeds_rpm])
     n_transient, n_record = min(prof.n_transient, prof.map_transient), min(prof.n_record, prof.map_record)
@@ -100,8 +101,9 @@ def run_operating_maps(case, base, speeds_rpm, torques_n_m, thermal_points, outd
                               workers=workers, scheduler=scheduler, checkpoint_dir=str(ckdir),
                               n_transient=n_transient, n_record=n_record,
                               progress=lambda n, total: bar.update(n - bar.n))
-        m.save(outdir / "data", stem=f"operating_map_{name}")
         title = "original system" if name == "original" else f"thermal reading: {name}"
+        write_netcdf(operating_map_dataset(m, base, name, f"operating map, {title}"),
+                     outdir / "data" / f"operating_map_{name}.nc")
         sw = case.sweeps
         for ext in ("png", "svg"):
             plot_operating_map(m, outdir / "figures" / f"operating_map_{name}.{ext}",

@@ -19,6 +19,8 @@ dimensionless) and a ``long_name``.
   impact states and time fractions) and the scales that make them physical (docs/model.md §9):
   b_c (m), ω_n = √(k̄/m_e) (rad/s), k̄ (N/m), m_e (kg), the force scale k̄ b_c (N), and per
   sweep value the sun speed (rad/s) and each mesh's half backlash (m and in units of b_c).
+* :func:`operating_map_dataset` — a speed × torque operating map (dimensions ``torque`` in N·m and
+  ``speed`` in rad/s, with Ω and rpm beside the speed) with the same scales.
 """
 from __future__ import annotations
 
@@ -30,7 +32,7 @@ from planetherm.validation.atomic import write_atomic
 from planetherm.validation.chain_result import (ChainResult, GearResult, LoadedFlank, MeshResult,
                                                 ReferenceState)
 
-__all__ = ["sweep_dataset", "bifurcation_dataset", "write_netcdf", "ENGINE"]
+__all__ = ["sweep_dataset", "bifurcation_dataset", "operating_map_dataset", "write_netcdf", "ENGINE"]
 
 ENGINE = "h5netcdf"
 _RPM_PER_RAD_S = 60.0 / (2.0 * np.pi)
@@ -200,11 +202,7 @@ def bifurcation_dataset(result, factory, name: str, title: str = ""):
                                                       "(planet 1)"}),
         "half_backlash_dimensionless": (("value", "mesh"), half / b_c,
                                         {**one, "long_name": "half backlash in units of b_c"}),
-        "characteristic_length_m": ((), b_c, {"units": "m", "long_name": "characteristic length b_c"}),
-        "natural_frequency_rad_per_s": ((), w_n, {"units": "rad/s", "long_name": "omega_n = sqrt(k_bar/m_e)"}),
-        "reference_stiffness_n_per_m": ((), k_bar, {"units": "N/m", "long_name": "k_bar, reference mesh stiffness"}),
-        "equivalent_mass_kg": ((), m_e, {"units": "kg", "long_name": "m_e = m_s m_p/(m_s + m_p)"}),
-        "force_scale_n": ((), k_bar * b_c, {"units": "N", "long_name": "force scale k_bar b_c"}),
+        **_scales(base),
     }
     coords = {"value": ("value", values, param_attrs),
               "mesh": ("mesh", np.array(meshes), {**one, "long_name": "mesh"}),
@@ -220,6 +218,58 @@ def bifurcation_dataset(result, factory, name: str, title: str = ""):
                     complete=int(bool(result.complete)), characteristic_length_m=b_c,
                     natural_frequency_rad_per_s=w_n, reference_stiffness_n_per_m=k_bar, equivalent_mass_kg=m_e,
                     time_scale="tau = omega_n t", conventions="units: UDUNITS; docs/model.md section 9")
+    return ds
+
+
+def _scales(base) -> dict:
+    """The dynamics scales of docs/model.md §9 as scalar variables (SI)."""
+    b_c, k_bar = float(base.reference_length), float(base.reference_stiffness)
+    return {"characteristic_length_m": ((), b_c, {"units": "m", "long_name": "characteristic length b_c"}),
+            "natural_frequency_rad_per_s": ((), float(base.natural_frequency_rad_per_s),
+                                            {"units": "rad/s", "long_name": "omega_n = sqrt(k_bar/m_e)"}),
+            "reference_stiffness_n_per_m": ((), k_bar, {"units": "N/m", "long_name": "k_bar, reference mesh stiffness"}),
+            "equivalent_mass_kg": ((), float(base.equivalent_mass_kg),
+                                   {"units": "kg", "long_name": "m_e = m_s m_p/(m_s + m_p)"}),
+            "force_scale_n": ((), k_bar * b_c, {"units": "N", "long_name": "force scale k_bar b_c"})}
+
+
+def operating_map_dataset(omap, base, name: str, title: str = ""):
+    """A speed × torque operating map (:class:`planetherm.dynamics.operating_map.OperatingMap`) with
+    the scales of the original parameters ``base`` (shared by every system of a run)."""
+    import xarray as xr
+
+    from planetherm.dynamics.analysis import IMPACT_STATES
+    from planetherm.dynamics.operating_map import MOTION_TYPES
+
+    one = {"units": "1"}
+    code = np.asarray(omap.motion, np.int64)
+    labels = np.where(code >= 0, np.asarray(MOTION_TYPES)[np.clip(code, 0, None)], "missing")
+    data = {
+        "motion_code": (("torque", "speed"), code, {**one, "long_name": "motion class (-1: missing)",
+                                                    "flag_values": np.arange(len(MOTION_TYPES)),
+                                                    "flag_meanings": " ".join(MOTION_TYPES)}),
+        "motion": (("torque", "speed"), labels.astype(str), {**one, "long_name": "motion class"}),
+        "period": (("torque", "speed"), np.asarray(omap.period, np.int64),
+                   {**one, "long_name": "period in mesh periods (0: not periodic)"}),
+        "lle_per_period": (("torque", "speed"), np.asarray(omap.lle_per_period, float),
+                           {**one, "long_name": "largest Lyapunov exponent per mesh period"}),
+        "impact_code": (("torque", "speed", "mesh"), np.asarray(omap.impact_code, np.int64),
+                        {**one, "long_name": "impact state of the worst planet (-1: no data)",
+                         "flag_values": np.arange(len(IMPACT_STATES)),
+                         "flag_meanings": " ".join(st.replace("-", "_") for st in IMPACT_STATES)}),
+        **_scales(base),
+    }
+    speeds = np.asarray(omap.speeds_rad_per_s, float)
+    coords = {"torque": ("torque", np.asarray(omap.torques_n_m, float), {"units": "N m", "long_name": "sun torque"}),
+              "speed": ("speed", speeds, {"units": "rad/s", "long_name": "sun speed"}),
+              "speed_rpm": ("speed", speeds * _RPM_PER_RAD_S, {"units": "rpm", "long_name": "sun speed"}),
+              "omega": ("speed", np.array([base.omega_from_sun_speed(w) for w in speeds], float),
+                        {**one, "long_name": "dimensionless mesh frequency Omega = omega_m/omega_n"}),
+              "mesh": ("mesh", np.array(["sun_planet", "planet_ring"]), {**one, "long_name": "mesh"})}
+    ds = xr.Dataset({k: xr.Variable(*v) for k, v in data.items()},
+                    coords={k: xr.Variable(*v) for k, v in coords.items()})
+    ds.attrs.update(title=title or name, system=name, complete=int(bool(omap.complete)),
+                    conventions="units: UDUNITS; docs/model.md section 9")
     return ds
 
 

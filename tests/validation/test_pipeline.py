@@ -30,8 +30,7 @@ def test_every_artifact_exists(quick_run):
     assert len(pngs) >= 14
     for p in pngs:  # vector copies of every figure but the raster FE field maps (fe_*)
         assert p.with_suffix(".svg").is_file() != p.name.startswith("fe_"), p.name
-    assert not list((quick_run / "data").glob("thermal_*.npz")) and not list((quick_run / "data").glob("bifurcation_*"
-                                                                                                        ".npz"))
+    assert not list((quick_run / "data").glob("*.npz"))  # labelled netCDF only
 
 
 def test_report_references_exist_and_is_offline(quick_run):
@@ -193,7 +192,7 @@ def test_run_data_are_labelled_netcdf_that_open_without_planetherm(quick_run):
             "                  'no_units': [k for k in names if 'units' not in ds[k].attrs]}\n"
             "print(json.dumps(out))")
     files = sorted(str(p) for p in (quick_run / "data").glob("*.nc"))
-    assert len(files) == 4 + 12  # four thermal sweeps, twelve bifurcation diagrams
+    assert len(files) == 4 + 12 + 4  # four thermal sweeps, twelve bifurcation diagrams, four operating maps
     got = json.loads(subprocess.run([sys.executable, "-c", code, *files], check=True, capture_output=True,
                                     text=True).stdout)
     for path, info in got.items():
@@ -206,6 +205,9 @@ def test_run_data_are_labelled_netcdf_that_open_without_planetherm(quick_run):
             assert dims["ring_profile_delta_t_k"] == ["point", "radius_ring"]
             assert dims["ring_drive_flank_fe_normal_displacement_m"] == ["point", "flank_radius_ring_drive_flank"]
             assert dims["sun_planet_te_cos_m"] == ["point", "te_harmonic"]
+        elif "/operating_map_" in path:
+            assert dims["lle_per_period"] == ["torque", "speed"] and dims["impact_code"] == ["torque", "speed", "mesh"]
+            assert dims["omega"] == ["speed"] and dims["natural_frequency_rad_per_s"] == []
         else:
             sweep = "omega" if "_omega_" in path else "torque"
             assert dims["lle"] == [sweep] and dims["strobe"] == [sweep, "record", "state"]
@@ -275,13 +277,18 @@ def test_dynamics_scales_beside_every_diagram_equal_the_hand_values(quick_run):
         k_cold = ds["sun_planet_stiffness_cold_n_per_m"].values
     assert np.allclose(k_cold, k_cold[0], rtol=1e-12)  # cold: the same at every operating point
     w_n = math.sqrt(k_cold[0] / m_e)
-    for name in SYSTEM_TITLES:
-        with xr.open_dataset(quick_run / "data" / f"bifurcation_{name}.nc", engine="h5netcdf") as ds:
+    maps = [f"operating_map_{m}" for m in ("original", "study", "backlash", "physical")]
+    for name in list(SYSTEM_TITLES) + maps:
+        stem = name if name.startswith("operating_map") else f"bifurcation_{name}"
+        with xr.open_dataset(quick_run / "data" / f"{stem}.nc", engine="h5netcdf") as ds:
             assert float(ds["characteristic_length_m"]) == pytest.approx(b_c, rel=1e-9), name
             assert float(ds["equivalent_mass_kg"]) == pytest.approx(m_e, rel=1e-9), name
             assert float(ds["natural_frequency_rad_per_s"]) == pytest.approx(w_n, rel=1e-9), name
-            assert ds.attrs["characteristic_length_m"] == pytest.approx(b_c, rel=1e-9)
             assert float(ds["force_scale_n"]) == pytest.approx(k_cold[0] * b_c, rel=1e-9)
+            if name in maps:  # Ω of each map column from its sun speed: Ω = z_r ω_s/((1 + z_r/z_s) ω_n)
+                assert np.allclose(ds["omega"].values, ds["speed"].values * 96 / (1 + 96 / 24) / w_n, rtol=1e-9)
+                continue
+            assert ds.attrs["characteristic_length_m"] == pytest.approx(b_c, rel=1e-9)
             assert np.allclose(ds["lle_per_s"].values, ds["lle"].values * w_n, rtol=1e-12, equal_nan=True)
             if name.startswith("omega_"):
                 # Ω → sun speed: ω_s = Ω ω_n (1 + z_r/z_s)/z_r (model.md §1, §9)
