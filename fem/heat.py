@@ -307,8 +307,6 @@ def solve_heat(mesh, conductivity, bcs: Sequence, end_faces: Optional[EndFaces] 
     _check_mesh(mesh, allow_3d=True)
     spec = _conductivity_spec(conductivity)
     elem = lagrange_element(order, mesh.dim())
-    if mesh.dim() == 3 and periodicity is not None:
-        raise ValueError("periodicity is not available on 3D meshes yet")
     if mesh.dim() == 3 and end_faces is not None:
         bcs, end_faces = list(bcs) + _end_face_convection(mesh, end_faces), None
     basis = assembly.cell_basis(mesh, elem, intorder)  # shared with later solves

@@ -17,6 +17,11 @@ only rigid motion compatible with cyclic symmetry (a translation c would need Q 
 
 Fields of the sector are evaluated anywhere on the whole body by rotating the point into the
 sector, x = Qᵏ x_s: T(x) = T_s(x_s), u(x) = Qᵏ u_s(x_s), ∇u(x) = Qᵏ ∇u_s(x_s) Qᵏᵀ.
+
+3D (tetrahedral meshes): the rotation is about the axis through ``center_m`` parallel to z,
+Q = [[c, −s, 0], [s, c, 0], [0, 0, 1]], so u_x, u_y rotate and u_z is equal on the two cuts.
+The cyclically symmetric rigid motions are then the rotation about that axis and the translation
+along it (Q t = t and Q ω = ω only for t, ω ∥ z).
 """
 from __future__ import annotations
 
@@ -32,7 +37,7 @@ from planetherm.errors import InputError
 from .boundary import boundary_facets
 
 __all__ = ["Periodicity", "PeriodicConstraint", "PeriodicField", "vertex_pairs",
-           "rotate_tensor"]
+           "rotate_tensor", "rotate_voigt"]
 
 
 @dataclass(frozen=True)
@@ -48,7 +53,7 @@ class Periodicity:
         ``center_m`` (counter-clockwise), node for node. Both must be straight radial lines
         (the sector is the wedge between them).
     center_m : (float, float)
-        Rotation centre [m].
+        Rotation centre [m] (3D meshes: the rotation axis passes through it, parallel to z).
     """
 
     angle_rad: float
@@ -79,9 +84,19 @@ class Periodicity:
         return int(round(2 * math.pi / self.angle_rad))
 
 
-def _rotation(angle):
+def _rotation(angle, dim=2):
+    """Rotation by ``angle`` about the z axis, (dim, dim)."""
     c, s = np.cos(angle), np.sin(angle)
-    return np.array([[c, -s], [s, c]])
+    Q = np.eye(dim)
+    Q[:2, :2] = [[c, -s], [s, c]]
+    return Q
+
+
+def _rotate_points(x, angle, center):
+    """Points (dim, N) rotated by ``angle`` about the axis through ``center`` (x, y) ∥ z."""
+    c = np.zeros((x.shape[0], 1))
+    c[:2, 0] = center
+    return _rotation(angle, x.shape[0]) @ (x - c) + c
 
 
 def vertex_pairs(mesh, periodicity: Periodicity):
@@ -89,13 +104,19 @@ def vertex_pairs(mesh, periodicity: Periodicity):
     per = periodicity
     src = np.unique(mesh.facets[:, boundary_facets(mesh, per.source)])
     img = np.unique(mesh.facets[:, boundary_facets(mesh, per.image)])
-    c = np.asarray(per.center_m)[:, None]
-    rot = _rotation(per.angle_rad) @ (mesh.p[:, src] - c) + c
+    rot = _rotate_points(mesh.p[:, src], per.angle_rad, per.center_m)
     d, j = cKDTree(mesh.p[:, img].T).query(rot.T)
     if src.size != img.size or d.max() > 1e-9 * float(np.ptp(mesh.p, axis=1).max()):
         raise ValueError(f"periodicity: the vertices of {per.image!r} are not those of "
                          f"{per.source!r} rotated by {per.angle_rad:.6g} rad")
     return img[j], src
+
+
+def rotate_voigt(s, angle):
+    """Q σ Qᵀ of 3D stresses in Voigt order (xx, yy, zz, yz, xz, xy), (6, N); Q about z."""
+    c, sn = np.cos(angle), np.sin(angle)
+    sxx, syy, sxy = rotate_tensor(s[0], s[1], s[5], angle)
+    return np.array([sxx, syy, s[2], sn * s[4] + c * s[3], c * s[4] - sn * s[3], sxy])
 
 
 def rotate_tensor(sxx, syy, sxy, angle):
@@ -124,21 +145,21 @@ class PeriodicConstraint:
         per = periodicity
         n = basis.N
         x = basis.doflocs
-        c = np.asarray(per.center_m)[:, None]
+        dim = x.shape[0]
         src = basis.get_dofs(facets=boundary_facets(mesh, per.source)).all()
         img = basis.get_dofs(facets=boundary_facets(mesh, per.image)).all()
         if np.intersect1d(src, img).size:
             raise ValueError(f"periodicity: boundaries {per.source!r} and {per.image!r} share dofs")
         comp = np.zeros(n, dtype=np.int64) if components is None else components
         scale = float(np.ptp(mesh.p, axis=1).max())
-        Q = _rotation(per.angle_rad)
+        Q = _rotation(per.angle_rad, dim)
         pairs = []  # per component: (image dofs, matching source dofs)
         for k in np.unique(comp[src]):
             s_k, i_k = src[comp[src] == k], img[comp[img] == k]
             if s_k.size != i_k.size:
                 raise ValueError(f"periodicity: {per.source!r} has {s_k.size} dofs of component "
                                  f"{k}, {per.image!r} has {i_k.size}; the cuts must match")
-            rot = Q @ (x[:, s_k] - c) + c
+            rot = _rotate_points(x[:, s_k], per.angle_rad, per.center_m)
             d, j = cKDTree(x[:, i_k].T).query(rot.T)
             if d.max() > 1e-9 * scale or np.unique(j).size != j.size:
                 raise ValueError(
@@ -159,17 +180,19 @@ class PeriodicConstraint:
             i_d, s_d = pairs[0]
             rows.append(i_d), cols.append(reduced[s_d]), vals.append(np.ones(i_d.size))
         else:
-            (ix, sx), (iy, sy) = pairs
-            # pair the y dofs with the x dofs of the same node (same location)
-            jy = cKDTree(x[:, sy].T).query(x[:, sx].T)[1]
-            sy = sy[jy]
-            jiy = cKDTree(x[:, iy].T).query(x[:, ix].T)[1]
-            iy = iy[jiy]
-            # u_image = Q u_source
-            for r, (a, b) in ((ix, (Q[0, 0], Q[0, 1])), (iy, (Q[1, 0], Q[1, 1]))):
-                rows += [r, r]
-                cols += [reduced[sx], reduced[sy]]
-                vals += [np.full(r.size, a), np.full(r.size, b)]
+            (ix, sx), *others = pairs
+            # pair the y (and z) dofs with the x dofs of the same node (same location)
+            src_c, img_c = [sx], [ix]
+            for ic, sc in others:
+                src_c.append(sc[cKDTree(x[:, sc].T).query(x[:, sx].T)[1]])
+                img_c.append(ic[cKDTree(x[:, ic].T).query(x[:, ix].T)[1]])
+            # u_image = Q u_source (u_z equal in 3D)
+            for a in range(dim):
+                for b in range(dim):
+                    if Q[a, b] != 0.0:
+                        rows.append(img_c[a])
+                        cols.append(reduced[src_c[b]])
+                        vals.append(np.full(img_c[a].size, Q[a, b]))
         rows, cols, vals = map(np.concatenate, (rows, cols, vals))
         nz = vals != 0.0
         self.P = sp.csr_matrix((vals[nz], (rows[nz], cols[nz])), shape=(n, self.kept.size))
@@ -237,6 +260,7 @@ class PeriodicField:
         self.periodicity = periodicity
         self.vector = vector
         c = np.asarray(periodicity.center_m)
+        self.dim = mesh.p.shape[0]
         nodes = np.unique(mesh.facets[:, boundary_facets(mesh, periodicity.source)])
         ang = np.arctan2(mesh.p[1, nodes] - c[1], mesh.p[0, nodes] - c[0])
         mean = float(np.angle(np.mean(np.exp(1j * ang))))
@@ -248,29 +272,33 @@ class PeriodicField:
 
     def _to_sector(self, points):
         x = np.asarray(points, dtype=float)
-        if x.ndim == 1 and x.shape[0] == 2:
+        dim = self.dim
+        if x.ndim == 1 and x.shape[0] == dim:
             x = x[:, None]
-        if x.ndim != 2 or x.shape[0] != 2:
-            raise ValueError(f"points must have shape (2, N); got {x.shape}")
+        if x.ndim != 2 or x.shape[0] != dim:
+            raise ValueError(f"points must have shape ({dim}, N); got {x.shape}")
         c = np.asarray(self.periodicity.center_m)[:, None]
-        d = x - c
+        d = x[:2] - c
         phi = np.arctan2(d[1], d[0])
         k = np.floor((phi - self.start) / self.periodicity.angle_rad)
         a = k * self.periodicity.angle_rad
         cs, sn = np.cos(a), np.sin(a)
         xs = np.vstack((cs * d[0] + sn * d[1], -sn * d[0] + cs * d[1])) + c
+        if dim == 3:
+            xs = np.vstack((xs, x[2:]))
         return xs, cs, sn
 
     @staticmethod
     def _rotate_vectors(v, cs, sn):
-        return np.stack((cs * v[0] - sn * v[1], sn * v[0] + cs * v[1]))
+        """Q v for vectors (dim, …) (the z component, if any, unchanged)."""
+        return np.concatenate((np.stack((cs * v[0] - sn * v[1], sn * v[0] + cs * v[1])), v[2:]))
 
     def _rotate_gradients(self, g, cs, sn):
         if not self.vector:
             return self._rotate_vectors(g, cs, sn)
         # Q G Qᵀ: rotate the rows (components), then the columns (derivatives)
         rows = self._rotate_vectors(g, cs, sn)
-        return np.stack([self._rotate_vectors(rows[i], cs, sn) for i in range(2)], axis=0)
+        return np.stack([self._rotate_vectors(rows[i], cs, sn) for i in range(self.dim)], axis=0)
 
     def values(self, points, outside: str = "nearest"):
         xs, cs, sn = self._to_sector(points)

@@ -63,21 +63,31 @@ class TetLocator:
         if x.ndim != 2 or x.shape[0] != 3:
             raise ValueError(f"points must have shape (3, N); got {x.shape}")
         n = x.shape[1]
-        _, cand = self._tree.query(x.T, k=self._k)
-        cand = np.asarray(cand).reshape(n, self._k)
         best_score = np.full(n, -np.inf)
-        best_cell = cand[:, 0].copy()
+        best_cell = np.zeros(n, dtype=np.int64)
         best_X = np.zeros((3, n))
-        for j in range(self._k):
-            todo = np.nonzero(best_score < -1e-10)[0]
-            if not todo.size:
+        # the k nearest centroids first; points not inside any of them (elements long across the
+        # layers, e.g. one layer over the face width, have far centroids) get 8x more
+        todo_all, k, first = np.arange(n), self._k, 0
+        for _ in range(2):
+            _, cand = self._tree.query(x[:, todo_all].T, k=k)
+            cand = np.asarray(cand).reshape(todo_all.size, k)
+            if first == 0:
+                best_cell[todo_all] = cand[:, 0]
+            for j in range(first, k):
+                sub = np.nonzero(best_score[todo_all] < -1e-10)[0]
+                if not sub.size:
+                    break
+                todo, c = todo_all[sub], cand[sub, j]
+                X = self._reference(x[:, todo], c)
+                score = np.minimum(1.0 - X.sum(axis=0), X.min(axis=0))
+                better = score > best_score[todo]
+                idx = todo[better]
+                best_score[idx], best_cell[idx], best_X[:, idx] = score[better], c[better], X[:, better]
+            todo_all = np.nonzero(best_score < -1e-10)[0]
+            first, k = k, int(min(8 * k, self.mesh.t.shape[1]))
+            if not todo_all.size or first >= k:
                 break
-            c = cand[todo, j]
-            X = self._reference(x[:, todo], c)
-            score = np.minimum(1.0 - X.sum(axis=0), X.min(axis=0))
-            better = score > best_score[todo]
-            idx = todo[better]
-            best_score[idx], best_cell[idx], best_X[:, idx] = score[better], c[better], X[:, better]
         out = np.nonzero(best_score < -1e-10)[0]
         if out.size:
             if outside == "raise":

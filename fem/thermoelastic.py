@@ -402,11 +402,9 @@ def solve_thermoelastic(mesh, temperature, material, fixed: Sequence = (),
     """
     if getattr(mesh, "dim", lambda: 2)() == 3:
         from .thermoelastic3d import solve_thermoelastic_3d
-        if periodicity is not None:
-            raise ValueError("periodicity is not available on 3D meshes yet")
         return solve_thermoelastic_3d(mesh, temperature, material, fixed, t_ref=t_ref, order=order,
                                       body_force=body_force, solver=solver, rtol=rtol,
-                                      intorder=intorder)
+                                      intorder=intorder, periodicity=periodicity)
     _check_mesh(mesh)
     if plane not in PLANES:
         raise ValueError(f"plane = {plane!r}; allowed: {PLANES}")

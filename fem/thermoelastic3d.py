@@ -19,6 +19,12 @@ Mounting models of a wall (the user chooses; both are idealisations of a housing
   axially and circumferentially. It is imposed exactly by rotating the wall dofs to (r, θ, z)
   and fixing the r dof (u = Q u', K' = Qᵀ K Q).
 
+Cyclic symmetry (``periodicity``): on one sector, (u_x, u_y) on the image cut is the rotation
+of (u_x, u_y) on the source cut and u_z is equal (image dofs eliminated,
+:mod:`planetherm.fem.periodic`); only the rotation about the axis and the axial translation are
+cyclically symmetric rigid motions, so those are the ones a free sector keeps
+(:mod:`planetherm.fem.rigid3d`, where the whole body's six conditions reduce to them).
+
 Rigid modes. The six rigid modes r_i (three translations, three rotations about the centroid)
 that the prescribed data leave free are found as the null space of the constrained rows of the
 rigid-mode matrix R (all six for a free body; the z rotation and z translation for a radial
@@ -35,19 +41,19 @@ from functools import cached_property
 from typing import Optional, Sequence
 
 import numpy as np
-import scipy.linalg as sla
-import scipy.sparse as sp
 from skfem import ElementVector, asm
 from skfem.assembly import Dofs
 
 from . import assembly, forms
 from .boundary import FixedDisplacement, boundary_facets
 from .coefficients import at_points
-from .heat import DIRECT_MAX_DOFS_3D, HeatSolution, _check_mesh, interpolate_scalar, lagrange_element
+from .heat import HeatSolution, _check_mesh, interpolate_scalar, lagrange_element
 from .material import poisson_ratio, thermal_expansion, youngs_modulus
 from .points import FEField
+from .periodic import PeriodicField, Periodicity, rotate_voigt, vertex_pairs
 from .points3d import TetLocator
-from .solvers import SolverReport, solve_linear
+from .rigid3d import solve_supported
+from .solvers import SolverReport
 from .thermoelastic import lame_parameters
 
 __all__ = ["solve_thermoelastic_3d", "ThermoelasticSolution3D", "RadialSupport"]
@@ -129,20 +135,6 @@ class _Temperature3D:
         return np.full(x.shape[1], self.value)
 
 
-def _rigid_modes(x, center, length):
-    """Six rigid modes (n, 6) at interleaved vector dofs located at ``x`` (3, n/3); the
-    rotations about ``center`` are scaled by 1/``length`` (all columns of order one)."""
-    d = (x - center[:, None]) / length
-    n = x.shape[1]
-    R = np.zeros((n, 3, 6))
-    for c in range(3):
-        R[:, c, c] = 1.0
-    R[:, 1, 3], R[:, 2, 3] = -d[2], d[1]      # rotation about x
-    R[:, 0, 4], R[:, 2, 4] = d[2], -d[0]      # about y
-    R[:, 0, 5], R[:, 1, 5] = -d[1], d[0]      # about z
-    return R.reshape(3 * n, 6)
-
-
 def _normalise_supports(fixed):
     if isinstance(fixed, (str, FixedDisplacement, RadialSupport)):
         fixed = (fixed,)
@@ -160,7 +152,8 @@ def _normalise_supports(fixed):
 def solve_thermoelastic_3d(mesh, temperature, material, fixed: Sequence = (),
                            t_ref: Optional[float] = None, order: Optional[int] = None,
                            body_force=None, solver: str = "auto", rtol: float = 1e-8,
-                           intorder: Optional[int] = None) -> "ThermoelasticSolution3D":
+                           intorder: Optional[int] = None,
+                           periodicity: Optional[Periodicity] = None) -> "ThermoelasticSolution3D":
     """Solve 3D linear thermoelasticity for a temperature field (module notes).
 
     Parameters
@@ -179,6 +172,12 @@ def solve_thermoelastic_3d(mesh, temperature, material, fixed: Sequence = (),
         f [N/m^3].
     solver, rtol, intorder :
         As :func:`planetherm.fem.solve_thermoelastic`.
+    periodicity : Periodicity, optional
+        The mesh is one sector of a cyclically symmetric body (e.g. one tooth pitch of
+        :func:`planetherm.geometry.gear_mesh_3d` with ``sector=True``): (u_x, u_y) on the image
+        cut = Q (u_x, u_y) on the source cut, u_z equal (image dofs eliminated); a free sector
+        keeps only the rotation about the axis and the axial translation
+        (:mod:`planetherm.fem.rigid3d`).
 
     Returns
     -------
@@ -194,6 +193,8 @@ def solve_thermoelastic_3d(mesh, temperature, material, fixed: Sequence = (),
         t_ref = float(getattr(material, "reference_temperature_k", 293.15))
     if not (np.isfinite(t_ref) and t_ref > 0):
         raise ValueError(f"t_ref = {t_ref} K out of range: must be > 0 K")
+    if periodicity is not None and not isinstance(periodicity, Periodicity):
+        raise TypeError(f"periodicity must be a Periodicity; got {periodicity!r}")
     supports = _normalise_supports(fixed)
     for s in supports:
         boundary_facets(mesh, s.boundary)
@@ -215,18 +216,9 @@ def solve_thermoelastic_3d(mesh, temperature, material, fixed: Sequence = (),
             raise ValueError(f"body_force returned shape {fq.shape}; expected (3, N)")
         f = f + asm(forms.body_force_load, basis, f=fq.reshape(xq.shape))
 
-    vol = float(np.sum(basis.dx))
-    center = np.array([np.sum(xq[i] * basis.dx) for i in range(3)]) / vol
     loc = basis.doflocs[:, 0::3]  # dofs are interleaved (3 s + component)
-    length = float(np.max(np.abs(loc - center[:, None]))) or 1.0
-    R_cart = _rigid_modes(loc, center, length)
-    R = R_cart
-
-    # Radial supports: rotate the (x, y) dofs of their nodes to (r, theta)
-    nn = N // 3
-    rot, cartesian = np.zeros(nn, dtype=bool), np.zeros(nn, dtype=bool)
-    cos, sin = np.ones(nn), np.zeros(nn)
     x_fixed = np.full(N, np.nan)
+    rad_nodes, rad_cos, rad_sin, rad_u = [], [], [], []
     for s in supports:
         D = basis.get_dofs(facets=boundary_facets(mesh, s.boundary)).all()
         nodes = np.unique(D // 3)
@@ -235,67 +227,26 @@ def solve_thermoelastic_3d(mesh, temperature, material, fixed: Sequence = (),
             r = np.hypot(d[0], d[1])
             if np.any(r == 0):
                 raise ValueError(f"RadialSupport({s.boundary!r}): a wall node lies on the axis")
-            rot[nodes], cos[nodes], sin[nodes] = True, d[0] / r, d[1] / r
-            x_fixed[3 * nodes] = at_points(s.u_r, loc[:, nodes], f"RadialSupport({s.boundary!r}).u_r")
+            rad_nodes.append(nodes), rad_cos.append(d[0] / r), rad_sin.append(d[1] / r)
+            rad_u.append(at_points(s.u_r, loc[:, nodes], f"RadialSupport({s.boundary!r}).u_r"))
             continue
         for c, value in enumerate((s.ux, s.uy, s.uz)):
             if value is not None:
-                cartesian[nodes] |= c < 2
                 x_fixed[3 * nodes + c] = at_points(value, loc[:, nodes],
                                                    f"FixedDisplacement({s.boundary!r}).u{'xyz'[c]}")
-    Q = None
-    if rot.any():
-        if np.any(rot & cartesian):
+    if rad_nodes:
+        radial = tuple(np.concatenate(a) for a in (rad_nodes, rad_cos, rad_sin, rad_u))
+        if np.unique(radial[0]).size != radial[0].size:
+            raise ValueError("two radial supports share a node; merge them into one boundary")
+        if np.any(~np.isnan(x_fixed[3 * radial[0]]) | ~np.isnan(x_fixed[3 * radial[0] + 1])):
             raise ValueError("a node is both radially supported and fixed in x or y; "
                              "give the two walls no common edge")
-        i = np.nonzero(rot)[0]
-        ix, iy = 3 * i, 3 * i + 1
-        keep = np.setdiff1d(np.arange(N), np.concatenate([ix, iy]))
-        rows = np.concatenate([keep, ix, ix, iy, iy])
-        cols = np.concatenate([keep, ix, iy, ix, iy])
-        vals = np.concatenate([np.ones(keep.size), cos[i], -sin[i], sin[i], cos[i]])
-        Q = sp.csr_matrix((vals, (rows, cols)), shape=(N, N))  # u = Q u', u' = (u_r, u_t, u_z)
-        K, f, R = (Q.T @ K @ Q).tocsr(), Q.T @ f, Q.T @ R_cart
-
-    D_all = np.nonzero(~np.isnan(x_fixed))[0]
-    # rigid modes left free by the prescribed data: null space of R on the constrained dofs
-    G = R[D_all].T @ R[D_all]
-    w, V = np.linalg.eigh(G)
-    V0 = V[:, w <= 1e-10 * max(float(w.max()), 1.0)] if D_all.size else np.eye(6)
-    pins = np.zeros(0, dtype=np.int64)
-    if V0.shape[1]:
-        Nf = R @ V0
-        _, _, piv = sla.qr(Nf.T, mode="economic", pivoting=True)
-        pins = np.sort(piv[:V0.shape[1]])
-        if np.linalg.cond(Nf[pins]) > 1e8:
-            raise RuntimeError("could not pin the free rigid modes (ill-conditioned choice)")
-        x_fixed[pins] = 0.0
-        D_all = np.union1d(D_all, pins)
-
-    u, report = solve_linear(K, f, D_all, x_fixed[D_all], solver=solver, near_nullspace=R,
-                             block_size=3, rtol=rtol, direct_max_dofs=DIRECT_MAX_DOFS_3D)
-    pin_rel = 0.0
-    if pins.size:
-        fnorm = np.linalg.norm(f)
-        pin_rel = float(np.linalg.norm((K @ u - f)[pins]) / fnorm) if fnorm > 0 else 0.0
-    if Q is not None:
-        u = Q @ u
-    rigid = "fixed"
-    if pins.size:
-        rigid = "mean-motion free" if V0.shape[1] == 6 else f"{V0.shape[1]} rigid modes free"
-        Rg = R_cart @ V0                                        # free modes, Cartesian
-        # their moments int r . v dV with r at the quadrature points
-        d = (xq - center[:, None, None]) / length
-        rq = np.zeros((6, 3) + xq.shape[1:])
-        for c in range(3):
-            rq[c, c] = 1.0
-        rq[3, 1], rq[3, 2] = -d[2], d[1]
-        rq[4, 0], rq[4, 2] = d[2], -d[0]
-        rq[5, 0], rq[5, 1] = -d[1], d[0]
-        C = V0.T @ np.array([asm(forms.rigid_mode_moment, basis, r=rq[i]) for i in range(6)])
-        u = u - Rg @ np.linalg.solve(C @ Rg, C @ u)
+    else:
+        radial = (np.zeros(0, dtype=np.int64),) + (np.zeros(0),) * 3
+    u, report, rigid, pin_rel = solve_supported(basis, K, f, x_fixed, radial, xq, periodicity,
+                                                solver, rtol)
     return ThermoelasticSolution3D(mesh, basis, u, order, float(t_ref), material, temp, report,
-                                   rigid, pin_rel)
+                                   rigid, pin_rel, periodicity=periodicity)
 
 
 def _axes(points, center):
@@ -318,7 +269,8 @@ def _von_mises(s):
 class ThermoelasticSolution3D:
     """Displacement field of :func:`solve_thermoelastic_3d` with stress recovery.
 
-    Points are (3, N) [m]; stresses in Voigt order (xx, yy, zz, yz, xz, xy) [Pa].
+    Points are (3, N) [m] (for a sector, with ``periodicity``, anywhere on the whole body);
+    stresses in Voigt order (xx, yy, zz, yz, xz, xy) [Pa].
     ``rigid_body``: ``"fixed"``, ``"mean-motion free"`` (no support) or ``"<k> rigid modes
     free"`` (e.g. 2 for a radial support); ``pin_reaction_relative`` as in the plane solution.
     """
@@ -334,10 +286,14 @@ class ThermoelasticSolution3D:
     rigid_body: str = "fixed"
     pin_reaction_relative: float = 0.0
     plane: str = "3d"
+    periodicity: Optional[Periodicity] = None
 
     @cached_property
-    def field(self) -> FEField:
-        return FEField(self.basis, self.dofs, TetLocator(self.mesh, self.basis.mapping))
+    def field(self):
+        f = FEField(self.basis, self.dofs, TetLocator(self.mesh, self.basis.mapping))
+        if self.periodicity is not None:
+            return PeriodicField(f, self.periodicity, True, self.mesh)
+        return f
 
     def displacement(self, points, outside: str = "nearest") -> np.ndarray:
         """(u_x, u_y, u_z) [m] at ``points`` (3, N)."""
@@ -370,7 +326,8 @@ class ThermoelasticSolution3D:
         return np.sum(self.displacement(points, outside) * n, axis=0)
 
     def _stress_at(self, cells, X):
-        g = self.field._gather(cells, X, "grad")  # (3, 3, N)
+        f = self.field.field if self.periodicity is not None else self.field  # the sector's own
+        g = f._gather(cells, X, "grad")  # (3, 3, N)
         T = self.temperature.at(cells, X)
         return self._stress_from(g, T)
 
@@ -390,9 +347,13 @@ class ThermoelasticSolution3D:
                          0.5 * (g[0, 2] + g[2, 0]), 0.5 * (g[0, 1] + g[1, 0])])
 
     def stress(self, points, outside="nearest"):
-        """Stress (xx, yy, zz, yz, xz, xy) [Pa], (6, N)."""
-        cells, X = self.field.locator.locate(points, outside=outside)
-        return self._stress_at(cells, X)
+        """Stress (xx, yy, zz, yz, xz, xy) [Pa], (6, N) (a sector's: anywhere on the whole body)."""
+        if self.periodicity is None:
+            cells, X = self.field.locator.locate(points, outside=outside)
+            return self._stress_at(cells, X)
+        xs, cs, sn = self.field._to_sector(points)
+        cells, X = self.field.locator.locate(xs, outside=outside)
+        return rotate_voigt(self._stress_at(cells, X), np.arctan2(sn, cs))
 
     def von_mises(self, points, outside="nearest"):
         """Von Mises equivalent stress [Pa]."""
@@ -410,9 +371,17 @@ class ThermoelasticSolution3D:
         X = np.tile(_TET_VERTICES, ne)
         s = self._stress_at(cells, X)
         idx = self.mesh.t.T.reshape(-1)
-        count = np.bincount(idx, minlength=self.mesh.nvertices)
+        count = np.bincount(idx, minlength=self.mesh.nvertices).astype(float)
         names = ("sxx", "syy", "szz", "syz", "sxz", "sxy")
-        out = {k: np.bincount(idx, weights=v, minlength=self.mesh.nvertices) / count
-               for k, v in zip(names, s)}
+        sums = np.array([np.bincount(idx, weights=v, minlength=self.mesh.nvertices) for v in s])
+        if self.periodicity is not None:
+            # a cut vertex averages the elements on both sides of the cut: the image side's are
+            # the source side's rotated (as in the plane solution)
+            img, src = vertex_pairs(self.mesh, self.periodicity)
+            a = self.periodicity.angle_rad
+            sums[:, src] += rotate_voigt(sums[:, img], -a)
+            count[src] += count[img]
+            sums[:, img], count[img] = rotate_voigt(sums[:, src], a), count[src]
+        out = {k: v / count for k, v in zip(names, sums)}
         out["von_mises"] = _von_mises(np.array([out[k] for k in names]))
         return out

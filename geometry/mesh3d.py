@@ -16,6 +16,18 @@ steepest (a cosine / Chebyshev spacing blended with the uniform one)::
 Boundary names: every plane boundary (``drive_flank_3``, ``tip``, ``outer``, …) names the side
 faces swept by its edges; ``end_face_0`` (z = 0) and ``end_face_1`` (z = b) are added.
 Node numbering: node ``i`` of the plane mesh on layer ``k`` is node ``i + k·n_plane``.
+
+Sectors (cyclic symmetry). The plane sector's cuts ``cut_start`` and ``cut_end`` sweep the side
+faces of the same names; their nodes match under the rotation 2π/z about the z axis layer by
+layer. For the quadrilaterals of the two cuts to be split alike (so that the P1 and P2 traces,
+not only the nodes, match under the rotation) the diagonals are chosen by a *rank* of the plane
+nodes instead of their numbers: a ``cut_end`` node takes the rank of the ``cut_start`` node it is
+the image of, every other node its own number. Any per-node rank gives a conforming mesh (the
+rule above only needs the same order on both sides of every interior edge); equal ranks on an
+edge (a node and its own image, on a bore arc one element long) are ordered by polar angle, which
+only a boundary edge may need. A whole gear built from the rotated sector (:mod:`.mesh_merge`) takes on every node the
+rank of its preimage in the sector, so that the 3D whole gear is the 3D sector rotated z times,
+tetrahedron for tetrahedron, and the sector model reproduces it to round-off.
 """
 from __future__ import annotations
 
@@ -26,7 +38,7 @@ import numpy as np
 
 from planetherm.errors import InputError
 
-__all__ = ["extrude", "layer_positions", "gear_mesh_3d", "END_FACES"]
+__all__ = ["extrude", "layer_positions", "gear_mesh_3d", "sector_rank", "whole_rank", "END_FACES"]
 
 END_FACES = ("end_face_0", "end_face_1")
 
@@ -67,7 +79,56 @@ def _facet_lookup(mesh):
     return find
 
 
-def extrude(mesh2d, face_width_m: float, layers: int = 6, grading: float = 1.0):
+def _by_rank(nodes, rank, p):
+    """The columns of ``nodes`` (k, m) reordered by increasing rank; equal ranks (a source node
+    and its image, on a boundary edge such as a one-element bore arc) by increasing polar angle
+    about the axis relative to the column's centroid (the source lies clockwise of its image),
+    which is the same in every rotated copy."""
+    x = p[:, nodes]                                       # (2, k, m)
+    mid = np.arctan2(x[1].mean(axis=0), x[0].mean(axis=0))
+    rel = np.angle(np.exp(1j * (np.arctan2(x[1], x[0]) - mid)))
+    order = np.lexsort((rel, rank[nodes]), axis=0)
+    return np.take_along_axis(nodes, order, axis=0)
+
+
+def sector_rank(mesh2d, angle_rad: float, source: str = "cut_start", image: str = "cut_end"):
+    """Ranks of the plane sector's nodes: an ``image`` node takes its ``source`` node's (module
+    notes). The image nodes must be the source nodes rotated by ``angle_rad`` about the origin."""
+    from scipy.spatial import cKDTree
+
+    src = np.unique(mesh2d.facets[:, mesh2d.boundaries[source]])
+    img = np.unique(mesh2d.facets[:, mesh2d.boundaries[image]])
+    c, s = math.cos(angle_rad), math.sin(angle_rad)
+    x = mesh2d.p[:, src]
+    rot = np.vstack([c * x[0] - s * x[1], s * x[0] + c * x[1]])
+    d, j = cKDTree(mesh2d.p[:, img].T).query(rot.T)
+    if src.size != img.size or d.max() > 1e-9 * float(np.ptp(mesh2d.p, axis=1).max()):
+        raise RuntimeError(f"the nodes of {image!r} are not those of {source!r} rotated by "
+                           f"{angle_rad:.6g} rad")
+    rank = np.arange(mesh2d.p.shape[1])
+    rank[img[j]] = src
+    return rank
+
+
+def whole_rank(whole2d, sector2d, sector_ranks, z: int):
+    """Ranks of a whole gear's nodes built from ``sector2d`` rotated ``z`` times: each node takes
+    the rank of its preimage in the sector (found by rotating it back into the sector)."""
+    from scipy.spatial import cKDTree
+
+    pitch = 2 * math.pi / z
+    x = whole2d.p
+    start = -0.5 * pitch  # the sector of mesh_sector: -π/z <= θ <= π/z
+    k = np.floor((np.arctan2(x[1], x[0]) - start) / pitch + 1e-12)
+    a = -k * pitch
+    back = np.vstack([np.cos(a) * x[0] - np.sin(a) * x[1], np.sin(a) * x[0] + np.cos(a) * x[1]])
+    d, j = cKDTree(sector2d.p.T).query(back.T)
+    if d.max() > 1e-9 * float(np.ptp(x, axis=1).max()):
+        raise RuntimeError(f"the whole gear is not the sector rotated {z} times (a node "
+                           f"{d.max():.2e} m from every sector node)")
+    return np.asarray(sector_ranks)[j]
+
+
+def extrude(mesh2d, face_width_m: float, layers: int = 6, grading: float = 1.0, rank=None):
     """Extrude a named-boundary triangle mesh over ``face_width_m`` into a tetrahedral mesh.
 
     Parameters
@@ -80,6 +141,9 @@ def extrude(mesh2d, face_width_m: float, layers: int = 6, grading: float = 1.0):
         Number of layers L (3 tetrahedra per triangle and layer).
     grading : float
         0 uniform layers, 1 cosine spacing toward both end faces (module notes).
+    rank : ndarray (n_plane,), optional
+        Order of the plane nodes that picks the diagonals (module notes); default the node
+        numbers. The vertices of every triangle must have different ranks.
 
     Returns
     -------
@@ -90,10 +154,19 @@ def extrude(mesh2d, face_width_m: float, layers: int = 6, grading: float = 1.0):
     from skfem import MeshTet
 
     z = layer_positions(face_width_m, layers, grading)
-    p2, t2 = np.asarray(mesh2d.p, dtype=float), np.sort(np.asarray(mesh2d.t, dtype=np.int64), axis=0)
+    p2 = np.asarray(mesh2d.p, dtype=float)
     n2 = p2.shape[1]
+    rank = np.arange(n2) if rank is None else np.asarray(rank)
+    if rank.shape != (n2,):
+        raise InputError("rank", rank.shape, f"one rank per plane node ({n2},)")
+    t2 = _by_rank(np.asarray(mesh2d.t, dtype=np.int64), rank, p2)
+    tied = np.hstack([np.sort(t2[[i, j]], axis=0)[:, rank[t2[i]] == rank[t2[j]]]
+                      for i, j in ((0, 1), (1, 2), (0, 2))] if n2 else [np.zeros((2, 0), int)])
+    if tied.size and np.unique(tied, axis=1).shape[1] != tied.shape[1]:
+        raise RuntimeError("an interior edge joins two nodes of equal rank (a periodic node and "
+                           "its image): its two prisms could be split differently")
     p = np.vstack([np.tile(p2, layers + 1), np.repeat(z, n2)[None, :]])
-    a, b, c = t2  # sorted: a < b < c
+    a, b, c = t2  # sorted by rank
     tets = []
     for k in range(layers):
         lo, hi = k * n2, (k + 1) * n2
@@ -111,7 +184,7 @@ def extrude(mesh2d, face_width_m: float, layers: int = 6, grading: float = 1.0):
     find = _facet_lookup(mesh)
     boundaries = {}
     for name, facets in (mesh2d.boundaries or {}).items():
-        e = np.sort(mesh2d.facets[:, facets].astype(np.int64), axis=0)  # i < j
+        e = _by_rank(mesh2d.facets[:, facets].astype(np.int64), rank, p2)  # rank i < rank j
         i, j = e
         side = []
         for k in range(layers):
@@ -129,7 +202,7 @@ def extrude(mesh2d, face_width_m: float, layers: int = 6, grading: float = 1.0):
 
 def gear_mesh_3d(gearset, gear: str, size_factor: float = 1.0, layers: int = 6,
                  sector: bool = False, *, grading: float = 1.0, **plane_options):
-    """Tetrahedral mesh of one gear over its face width (module notes).
+    """Tetrahedral mesh of one gear, or of one tooth pitch, over its face width (module notes).
 
     Parameters
     ----------
@@ -140,9 +213,10 @@ def gear_mesh_3d(gearset, gear: str, size_factor: float = 1.0, layers: int = 6,
     layers : int
         Layers over the face width ``gearset.face_width_m``.
     sector : bool
-        One tooth pitch with cyclic symmetry. Not available yet: the plane sector meshes exist
-        (``gear_mesh(..., sector=True)``) but the FE periodicity is plane only (raises
-        ``InputError``).
+        One tooth pitch −π/z ≤ θ ≤ π/z: the plane sector extruded, with the side faces
+        ``cut_start`` and ``cut_end`` whose nodes (and triangles) match under the rotation 2π/z
+        about the z axis (solve it with ``fem.Periodicity(2π/z, "cut_start", "cut_end")``).
+        False: the whole gear, the 3D sector rotated z times (module notes).
     grading : float
         Layer grading toward the end faces (0 uniform … 1 cosine).
     **plane_options
@@ -153,10 +227,19 @@ def gear_mesh_3d(gearset, gear: str, size_factor: float = 1.0, layers: int = 6,
     skfem.MeshTet
         Nodes in m, gear frame (tooth 0 on +x, axis along z from 0 to b).
     """
-    if sector:
-        raise InputError("sector", sector, "False (3D sector models need a 3D cyclic "
-                         "periodicity, not yet available)")
+    if not isinstance(sector, (bool, np.bool_)):
+        raise InputError("sector", sector, "True or False")
     from .mesh import gear_mesh
 
-    plane = gear_mesh(gearset, gear, size_factor, **plane_options)
-    return extrude(plane, gearset.face_width_m, layers, grading)
+    if plane_options.get("from_sector", True) is False:
+        if sector:
+            raise InputError("from_sector", False, "True for a sector")
+        return extrude(gear_mesh(gearset, gear, size_factor, **plane_options), gearset.face_width_m,
+                       layers, grading)
+    part = gear_mesh(gearset, gear, size_factor, sector=True, **plane_options)
+    z = gearset.teeth(gear)
+    rank = sector_rank(part, 2 * math.pi / z)
+    if sector:
+        return extrude(part, gearset.face_width_m, layers, grading, rank=rank)
+    whole = gear_mesh(gearset, gear, size_factor, **plane_options)
+    return extrude(whole, gearset.face_width_m, layers, grading, rank=whole_rank(whole, part, rank, z))

@@ -63,8 +63,45 @@ def test_gear_mesh_3d_and_bad_input():
     solid = gear_mesh_3d(GS, "sun", size_factor=3.0, layers=2)
     assert solid.p.shape[0] == 3 and np.isclose(solid.p[2].max(), GS.face_width_m)
     with pytest.raises(InputError, match="sector"):
-        gear_mesh_3d(GS, "sun", sector=True)
+        gear_mesh_3d(GS, "sun", sector="yes")
     with pytest.raises(InputError, match="layers"):
         layer_positions(0.03, 0)
     with pytest.raises(InputError, match="grading"):
         layer_positions(0.03, 4, grading=1.5)
+
+
+@pytest.mark.parametrize("gear", ["sun", "planet", "ring"])
+def test_3d_sector_rotated_is_the_3d_whole_gear(gear):
+    # Reference: the whole gear of the same size factor (geometry/mesh_merge: the plane sector
+    # rotated z times). Its 3D mesh must be the 3D sector rotated z times, tetrahedron for
+    # tetrahedron (module notes of geometry/mesh3d.py), and the sector's cut faces must match
+    # under the rotation 2π/z triangle for triangle (not only node for node).
+    from scipy.spatial import cKDTree
+
+    sector = gear_mesh_3d(GS, gear, 3.0, 2, sector=True)
+    whole = gear_mesh_3d(GS, gear, 3.0, 2)
+    z = GS.teeth(gear)
+    b = GS.face_width_m
+    vol_s = float(Basis(sector, ElementTetP1()).dx.sum())
+    assert vol_s * z == pytest.approx(float(Basis(whole, ElementTetP1()).dx.sum()), rel=1e-12)
+
+    def rotate(x, a):
+        return np.vstack([np.cos(a) * x[0] - np.sin(a) * x[1], np.sin(a) * x[0] + np.cos(a) * x[1], x[2]])
+
+    tree = cKDTree(whole.p.T)
+    scale = float(np.ptp(whole.p, axis=1).max())
+    keys = set()
+    for k in range(z):
+        d, j = tree.query(rotate(sector.p, 2 * np.pi * k / z).T)
+        assert d.max() < 1e-9 * scale
+        keys |= {tuple(sorted(c)) for c in j[sector.t].T.tolist()}
+    assert keys == {tuple(sorted(c)) for c in whole.t.T.tolist()}
+    # cut faces: the triangles of cut_end are those of cut_start rotated by one pitch
+    start, end = (sector.facets[:, sector.boundaries[n]] for n in ("cut_start", "cut_end"))
+    d, j = cKDTree(sector.p.T).query(rotate(sector.p, 2 * np.pi / z).T)
+    on = d < 1e-9 * scale
+    assert {tuple(sorted(j[f])) for f in start.T} == {tuple(sorted(f)) for f in end.T.tolist()}
+    assert on[np.unique(start)].all()
+    assert _area(sector, sector.boundaries["cut_start"]) == pytest.approx(
+        _area(sector, sector.boundaries["cut_end"]), rel=1e-12)
+    assert np.isclose(sector.p[2].max(), b)
