@@ -179,23 +179,25 @@ def d1_results(res: dict) -> "claims.ClaimResult":
                            res["fe_dn_ring_drive_flank"][order])
 
 
-def model_results(case, op, size_factor: float, layers: int, ring_mounting: str, cache: Cache) -> tuple:
-    """(plane stress, plane strain, 3D) chain results on the whole-gear meshes of ``size_factor``
-    (cached)."""
+def model_results(case, op, size_factor: float, layers: int, ring_mounting: str, cache: Cache,
+                  sector: bool = True) -> tuple:
+    """(plane stress, plane strain, 3D) chain results on the meshes of ``size_factor`` (cached):
+    one tooth pitch per gear with rotational periodicity (``sector``, the default; 3D: the plane
+    sector extruded) or the whole gears."""
     meshes = {}
 
     def get():
         if not meshes:
-            meshes.update(build_meshes(case.gearset, size_factor))
+            meshes.update(build_meshes(case.gearset, size_factor, sector=sector))
         return meshes
 
-    stress = thermal_point(case, op, ChainSettings(size_factor=size_factor, sector=False), cache, get)
-    strain_settings = ChainSettings(size_factor=size_factor, sector=False)
+    stress = thermal_point(case, op, ChainSettings(size_factor=size_factor, sector=sector), cache, get)
+    strain_settings = ChainSettings(size_factor=size_factor, sector=sector)
     strain = cache.get_or_compute("thermal_chain_plane_strain", _inputs(case, op, strain_settings),
                                   lambda: thermal_chain(case, op, get(), strain_settings, fe=PlaneStrainFE()),
                                   version=CHAIN_VERSION)
     solid = thermal_point(case, op, ChainSettings(size_factor=size_factor, model="3d", layers=layers,
-                                                  ring_mounting=ring_mounting, sector=False), cache, get)
+                                                  ring_mounting=ring_mounting, sector=sector), cache, get)
     return stress, strain, solid
 
 
@@ -206,8 +208,8 @@ def run_compare(case, outdir: Path, size_factor: float = 1.0, cache_dir=None, fu
 
     The chain runs on sector models (one tooth pitch, cyclic symmetry); ``full`` runs it on the
     whole gears as well and reports how the two agree. The plane-vs-3D part runs plane stress,
-    plane strain and 3D on the whole-gear meshes of ``size_factor_3d`` (default
-    ``max(size_factor, 2)``; 3D sector models are not available yet) with ``layers`` layers and
+    plane strain and 3D on the sector meshes of ``size_factor_3d`` (default
+    ``max(size_factor, 2)``; the 3D sector is the plane one extruded) with ``layers`` layers and
     the ring's outer wall ``ring_mounting`` ("clamped" or "radial"); ``with_3d=False`` skips it.
     """
     outdir = Path(outdir)

@@ -12,6 +12,12 @@ mean over the face width (the quantity a plane model approximates), Gauss–Lege
 ``order + 1`` points per layer; at 3D points (3, N) the field itself; ``mid_plane=True`` gives
 the value at z = b/2. Heat balances are per metre of face width like the plane ones.
 
+Sector models: a plane sector mesh (one tooth pitch, ``cut_start``/``cut_end``) and the chain's
+``periodicity`` give the 3D sector (its cut faces split alike, geometry/mesh3d.py) solved with
+the 3D periodicity of :mod:`planetherm.fem`; the views then answer anywhere on the whole gear.
+This is the default of the 3D chain (``ChainSettings(model="3d")``); whole gears stay available
+(``sector=False``) and give the same fields to round-off (tests/fem/test_3d_periodic.py).
+
 Mounting of the ring's outer wall (the chain holds it in the housing, u = ε x on the wall with
 ε the housing's free thermal strain): ``"clamped"`` prescribes all three components (u_z = 0;
 the study's ANSYS "fixed support", which also holds the rim axially); ``"radial"`` prescribes
@@ -33,7 +39,7 @@ import numpy as np
 
 from planetherm import fem
 from planetherm.errors import InputError
-from planetherm.geometry.mesh3d import END_FACES, extrude, layer_positions
+from planetherm.geometry.mesh3d import END_FACES, extrude, layer_positions, sector_rank
 
 __all__ = ["Extruded3D", "WidthMeanHeat", "WidthMeanElastic", "PlaneStrainFE", "thermal_chain_3d",
            "MOUNTINGS"]
@@ -46,12 +52,6 @@ def _planar(coefficient):
     if callable(coefficient):
         return lambda x: coefficient(np.asarray(x)[:2])
     return coefficient
-
-
-def _no_periodicity(periodicity):
-    if periodicity is not None:
-        raise InputError("periodicity", periodicity, "None: 3D sector models are not available yet "
-                         "(run the 3D chain on whole gears, ChainSettings(sector=False))")
 
 
 class _WidthMean:
@@ -168,12 +168,15 @@ class Extruded3D:
         self.elastic = {}      # id(plane mesh) -> last WidthMeanElastic
         self.heat_seconds = {}  # id(plane mesh) -> accumulated heat solve time (s)
 
-    def mesh(self, plane):
-        """The extruded mesh of ``plane`` (built once)."""
+    def mesh(self, plane, periodicity=None):
+        """The extruded mesh of ``plane`` (built once); a sector's cut faces are split alike
+        (:func:`planetherm.geometry.mesh3d.sector_rank`)."""
         entry = self._meshes.get(id(plane))
         if entry is None or entry[0] is not plane:
+            rank = None if periodicity is None else sector_rank(plane, periodicity.angle_rad,
+                                                                 periodicity.source, periodicity.image)
             entry = self._meshes[id(plane)] = (plane, extrude(plane, self.face_width_m, self.layers,
-                                                              self.grading))
+                                                              self.grading, rank=rank))
         return entry[1]
 
     def _mean(self, order):
@@ -181,9 +184,8 @@ class Extruded3D:
 
     def solve_heat(self, mesh2d, conductivity, bcs, end_faces=None, order=1, **kwargs):
         """:func:`planetherm.fem.solve_heat` on the extruded mesh; returns a :class:`WidthMeanHeat`."""
-        _no_periodicity(kwargs.pop("periodicity", None))
         t0 = time.perf_counter()
-        mesh = self.mesh(mesh2d)
+        mesh = self.mesh(mesh2d, kwargs.get("periodicity"))
         out = []
         for bc in bcs:
             if isinstance(bc, fem.HeatFlux):
@@ -203,9 +205,8 @@ class Extruded3D:
         """:func:`planetherm.fem.solve_thermoelastic` on the extruded mesh (``plane`` keyword
         of the plane model ignored); walls named in ``fixed`` mounted as ``ring_mounting``."""
         kwargs.pop("plane", None)
-        _no_periodicity(kwargs.pop("periodicity", None))
         t0 = time.perf_counter()
-        mesh = self.mesh(mesh2d)
+        mesh = self.mesh(mesh2d, kwargs.get("periodicity"))
         if isinstance(temperature, WidthMeanHeat):
             temperature = temperature.solution
         walls = [self._wall(item) for item in ((fixed,) if isinstance(fixed, (str, fem.FixedDisplacement))

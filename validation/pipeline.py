@@ -57,10 +57,12 @@ class RunProfile:
     map_transient: int = 300
     map_record: int = 100
     model: str = "plane"
+    #: (size factor, layers) of the plane-vs-3D statement at the reference point (None: skipped)
+    plane_vs_3d: tuple | None = (1.0, 8)
 
     def chain_settings(self) -> ChainSettings:
-        if self.model == "3d":  # whole gears (no 3D sectors yet), at most the compare's 3D resolution
-            return ChainSettings(size_factor=max(self.size_factor, 2.0), model="3d", sector=False)
+        if self.model == "3d":  # 3D sectors, at most the compare's 3D resolution
+            return ChainSettings(size_factor=max(self.size_factor, 2.0), model="3d")
         return ChainSettings(size_factor=self.size_factor)
 
 
@@ -71,7 +73,7 @@ PROFILES = {
     "default": RunProfile("default", size_factor=0.177),
     "quick": RunProfile("quick", size_factor=3.0, speeds_rpm=(1000.0, 5000.0, 20000.0),
                         torques_n_m=(100.0, 230.0, 360.0), omega_points=10, torque_points=6,
-                        n_transient=40, n_record=24, map_speeds=3, map_torques=2),
+                        n_transient=40, n_record=24, map_speeds=3, map_torques=2, plane_vs_3d=(3.0, 2)),
 }
 
 
@@ -168,11 +170,19 @@ def _run(case, outdir, prof, scheduler, workers, case_path, t_start) -> Path:
         with stage("sensitivity at the reference point", log):
             sens = reference_point_sensitivity(case, sens_settings, cache, lambda c, ops: run_thermal_points(
                 c, sens_settings, cache, ops, workers=workers, scheduler=scheduler, desc="sensitivity (FE)"))
+        p3d = None
+        if prof.plane_vs_3d and prof.model == "plane":
+            from planetherm.validation.plane_vs_3d import plane_vs_3d_statement, reference_operating_point
+
+            with stage("plane against 3D at the reference point", log):
+                p3d = plane_vs_3d_statement(case, reference_operating_point(case, speed_sweep), cache,
+                                            *prof.plane_vs_3d)
         with stage("figures and report", log):  # inside: the report's models warn once, too
             field_figs = field_figures(case, fields["reference"], outdir / "figures")
             elapsed = time.perf_counter() - t_start
             report = write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir, elapsed, sensitivity=sens,
-                                  maps=maps, model_warnings=validity.messages(), field_figures=field_figs)
+                                  maps=maps, model_warnings=validity.messages(), field_figures=field_figs,
+                                  plane_vs_3d=p3d)
     summary = summary_lines(case, speed_sweep, torque_sweep, dyn, outdir, validity.messages())
     write_atomic(outdir / "data" / "run.json", json.dumps(
         {"profile": asdict(prof), "elapsed_s": time.perf_counter() - t_start, "report": report.name,

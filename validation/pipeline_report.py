@@ -353,13 +353,14 @@ def _mesh_rows(case, prof, outdir):
 
 
 def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elapsed_s: float,
-                 sensitivity=None, maps=None, model_warnings=(), field_figures=None) -> Path:
+                 sensitivity=None, maps=None, model_warnings=(), field_figures=None, plane_vs_3d=None) -> Path:
     """Figures, claims, data summary and ``report.html`` in ``outdir``; ``sensitivity`` a
     :class:`~planetherm.validation.sensitivity.ReferenceSensitivity` (and ``outdir``/sensitivity.json
     of ``planetherm sensitivity``, if there) adds the sensitivity section.
 
     ``model_warnings``: distinct model-validity messages of the run (listed in the summary);
-    ``field_figures``: the FE field maps of :func:`planetherm.validation.field_figures.field_figures`.
+    ``field_figures``: the FE field maps of :func:`planetherm.validation.field_figures.field_figures`;
+    ``plane_vs_3d``: the :class:`~planetherm.validation.plane_vs_3d.PlaneVs3D` statement (its section).
     """
     from planetherm.validation.field_figures import add_field_section
     from planetherm.validation.validity import add_to_report
@@ -436,6 +437,9 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
                "and analytic (ring outer face free, the study's model).", svg_path=fig["deformation"].with_suffix(".svg"))
     rep.table(DEFORMATION_HEADERS, deformation_rows(ref),
               caption=f"FE vs analytic at {rad_per_s_to_rpm(w_ref):.0f} rpm, {case.sweeps.speed_torque_n_m:.0f} N·m")
+    if plane_vs_3d is not None:
+        from planetherm.validation.plane_vs_3d import add_section
+        add_section(rep, plane_vs_3d)
     rep.section("Backlash change (Figs 8–9)")
     rep.text("Δj < 0: the normal backlash closes. Nominal (cold) normal backlash: "
              f"SP {ref['backlash_nominal_sp'] * 1e6:.1f} µm, PR {ref['backlash_nominal_pr'] * 1e6:.1f} µm. "

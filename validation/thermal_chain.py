@@ -90,9 +90,6 @@ class ChainSettings:
             raise InputError("settings.ring_mounting", self.ring_mounting, "'clamped' or 'radial'")
         if not (isinstance(self.layers, int) and 1 <= self.layers <= 1000):
             raise InputError("settings.layers", self.layers, "an integer from 1 to 1000")
-        if self.model == "3d" and self.sector:
-            raise InputError("settings.sector", self.sector, "False with model '3d' (3D sector models "
-                             "are not available yet: the 3D chain runs on whole gears)")
         if not self.size_factor > 0:
             raise InputError("settings.size_factor", self.size_factor, "> 0")
         if self.order not in (1, 2):

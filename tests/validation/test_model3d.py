@@ -96,5 +96,6 @@ def test_compare_report_shows_the_three_models(models, case, cache_dir, tmp_path
     assert (args.layers, args.ring_mounting, args.size_factor_3d, args.no_3d) == (4, "radial", 2.5, False)
     assert cli.build_parser().parse_args(["run", "--model", "3d"]).model == "3d"
     assert ChainSettings(model="3d", sector=False).model == "3d"
-    with pytest.raises(InputError, match="sector"):  # no 3D sector models yet
-        ChainSettings(model="3d")
+    assert ChainSettings(model="3d").sector          # 3D sectors by default
+    with pytest.raises(InputError, match="layers"):
+        ChainSettings(model="3d", layers=0)

@@ -1,0 +1,105 @@
+"""The run report's plane-vs-3D section: the values it states, read back from the HTML and checked
+against references outside validation/plane_vs_3d.py (coarse sectors: size factor 3, 2 layers).
+
+References: the three chain results' raw flank arrays (the errors recomputed here from their
+definition); the plane-stress / plane-strain limits (a ring clamped over the whole outer wall is
+bracketed by them, tests/validation/test_model3d.py: plane stress lets the rim grow axially,
+plane strain holds it everywhere); for free gears the bound (1 + ν)·(T spread)/(rise) on the
+plane-stress error (3D differs from plane stress only through the non-uniform part of T); the
+end-face Biot estimate Bi/3 of the rise for the bulk temperature (tests/fem/test_3d_limits.py);
+and claim D1 recomputed by claims.check_d1 on each model's arrays.
+"""
+import html
+import re
+
+import numpy as np
+import pytest
+
+import planetherm
+from planetherm import analytic as an
+from planetherm.geometry import gear_radii
+from planetherm.validation import claims
+from planetherm.validation.cache import Cache
+from planetherm.validation.compare import model_results
+from planetherm.validation.plane_vs_3d import add_section, statement_from_results
+from planetherm.validation.report_html import Report
+from planetherm.validation.thermal_chain import LOADED_FLANKS
+
+
+@pytest.fixture(scope="module")
+def case():
+    return planetherm.load_case()
+
+
+@pytest.fixture(scope="module")
+def stated(case, tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("p3d")
+    op = case.operating_point
+    models = model_results(case, op, 3.0, 2, "clamped", Cache(tmp / "cache"))
+    st = statement_from_results(*models, op, case.lubricant.inlet_temperature_k, 3.0, 2, "clamped")
+    rep = Report("t", "t")
+    add_section(rep, st)
+    text = rep.write(tmp / "r.html").read_text()
+    return models, st, text
+
+
+def _row(text, title, table="Flank-normal"):
+    """The cells of the row that starts with ``title`` in the table whose caption has ``table``."""
+    text = text[text.index(table):]
+    text = text[:text.index("</table>")]
+    m = re.search(r"<tr><td>" + re.escape(html.escape(title)) + r"</td>(.*?)</tr>", text)
+    assert m, title
+    return [html.unescape(c) for c in re.findall(r"<td[^>]*>(.*?)</td>", m.group(1))]
+
+
+def _num(cell):
+    return float(cell.replace("−", "-"))
+
+
+def test_stated_flank_errors_are_those_of_the_three_models(stated, case):
+    (stress, strain, solid), st, text = stated
+    nu = case.material.poisson_ratio
+    for f in st.flanks:
+        cells = [_num(c) for c in _row(text, f.title)]
+        tag = f"{f.gear}_{f.flank}"
+        a, p, s = (np.asarray(r[f"fe_dn_{tag}"]) for r in (stress, strain, solid))
+        scale = np.max(np.abs(s))
+        # the errors, recomputed from their definition (% of the largest 3D magnitude)
+        expect = [100 * np.max(np.abs(a - s)) / scale, 100 * np.sqrt(np.mean((a - s) ** 2)) / scale,
+                  100 * np.max(np.abs(p - s)) / scale, 100 * np.sqrt(np.mean((p - s) ** 2)) / scale]
+        assert cells[4:8] == pytest.approx(expect, rel=1e-3, abs=1e-4)   # 4 significant digits
+        assert cells[2] * 1e-6 == pytest.approx(s[np.argmax(np.abs(s))], rel=1e-3)
+        if f.gear == "ring":
+            # bracketed by the plane limits (signed), so plane stress and strain err on either side
+            assert cells[0] < cells[2] < cells[1]
+        else:
+            t_ref = an.case_materials(case)[f.gear].reference_temperature_k
+            spread = ((solid[f"T_{f.gear}_max"] - np.min(solid[f"dT_profile_{f.gear}"] + t_ref))
+                      / (solid[f"T_{f.gear}_flank_mean"] - t_ref))
+            assert cells[4] < 100 * (1 + nu) * spread
+            assert cells[6] > cells[4]          # plane strain is the wrong limit for a free gear
+
+
+def test_stated_bulk_temperatures_and_d1(stated, case):
+    (stress, strain, solid), st, text = stated
+    gs, t_oil = case.gearset, case.lubricant.inlet_temperature_k
+    w = case.operating_point.sun_speed_rad_per_s
+    for g in ("sun", "planet", "ring"):
+        cells = _row(text, g, "Bulk temperature")
+        plane_rise, solid_rise, pct = (_num(c) for c in cells[:3])
+        assert solid_rise == pytest.approx(solid[f"T_{g}_flank_mean"] - t_oil, rel=1e-3)
+        assert plane_rise == pytest.approx(stress[f"T_{g}_flank_mean"] - t_oil, rel=1e-3)
+        k = an.case_materials(case)[g].conductivity_w_per_m_k
+        rad = gear_radii(gs, g)
+        r = np.linspace(min(rad.root_m, rad.tip_m), max(rad.root_m, rad.tip_m), 50)
+        bi = float(np.max(an.case_end_face_htc(case, g, r, w))) * gs.face_width_m / (2 * k)
+        assert abs(pct) <= 100 * bi / 3
+        assert _num(cells[3]) > 0 and int(cells[4]) > 0          # 3D time (s), sector nodes
+    for label, res in (("plane-stress FE (the run's model)", stress), ("3D FE (width mean)", solid)):
+        r = res["flank_r_ring_drive_flank"]
+        order = np.argsort(-r)
+        ref = claims.check_d1(np.abs(r[order] - r[order][0]), res["an_dn_ring_drive_flank"][order],
+                              res["fe_dn_ring_drive_flank"][order])
+        assert _row(text, label, "Claim D1")[0] == ref.verdict
+    assert ("does not depend" in text) == (st.d1_plane.verdict == st.d1_3d.verdict)
+    assert set(st.nodes_3d) == set(LOADED_FLANKS)
