@@ -45,6 +45,8 @@ __all__ = ["Extruded3D", "WidthMeanHeat", "WidthMeanElastic", "PlaneStrainFE", "
            "MOUNTINGS"]
 
 MOUNTINGS = ("clamped", "radial")
+#: largest 3D sector elasticity problem solved directly (unknowns; see Extruded3D.solve_thermoelastic)
+SECTOR_DIRECT_MAX_DOFS = 60_000
 
 
 def _planar(coefficient):
@@ -209,6 +211,10 @@ class Extruded3D:
         mesh = self.mesh(mesh2d, kwargs.get("periodicity"))
         if isinstance(temperature, WidthMeanHeat):
             temperature = temperature.solution
+        if kwargs.get("periodicity") is not None and 3 * mesh.p.shape[1] <= SECTOR_DIRECT_MAX_DOFS:
+            # a sector is thin across the cuts: SuperLU beats AMG-CG there (1.05e4 dofs 2.4 s
+            # against 5.2 s, 5.3e4 dofs 24 s against 39 s; 2 shared cores), unlike a whole gear
+            kwargs.setdefault("solver", "direct")
         walls = [self._wall(item) for item in ((fixed,) if isinstance(fixed, (str, fem.FixedDisplacement))
                                                else fixed)]
         sol = fem.solve_thermoelastic(mesh, temperature, material, fixed=walls, t_ref=t_ref, **kwargs)
