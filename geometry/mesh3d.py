@@ -21,13 +21,16 @@ Sectors (cyclic symmetry). The plane sector's cuts ``cut_start`` and ``cut_end``
 faces of the same names; their nodes match under the rotation 2π/z about the z axis layer by
 layer. For the quadrilaterals of the two cuts to be split alike (so that the P1 and P2 traces,
 not only the nodes, match under the rotation) the diagonals are chosen by a *rank* of the plane
-nodes instead of their numbers: a ``cut_end`` node takes the rank of the ``cut_start`` node it is
-the image of, every other node its own number. Any per-node rank gives a conforming mesh (the
-rule above only needs the same order on both sides of every interior edge); equal ranks on an
-edge (a node and its own image, on a bore arc one element long) are ordered by polar angle, which
-only a boundary edge may need. A whole gear built from the rotated sector (:mod:`.mesh_merge`) takes on every node the
-rank of its preimage in the sector, so that the 3D whole gear is the 3D sector rotated z times,
-tetrahedron for tetrahedron, and the sector model reproduces it to round-off.
+nodes instead of their numbers (:func:`cyclic_rank`): every node takes the rank of the node of
+the wedge −π/z ≤ θ < π/z it is a rotated copy of (a ``cut_end`` node that of its ``cut_start``
+node), and those wedge nodes are ranked by their coordinates (x, then y). Any per-node rank gives
+a conforming mesh (the rule only needs the same order on both sides of every interior edge);
+equal ranks on an edge (a node and its own image, e.g. the chord of a short bore arc) are ordered
+by polar angle, the source clockwise of its image, which both triangles of the edge agree on
+(the sector angle is below π). A whole gear built from the rotated sector
+(:mod:`.mesh_merge`) gets the same ranks on every copy, so that the 3D whole gear is the 3D
+sector rotated z times, tetrahedron for tetrahedron, and the sector model reproduces it to
+round-off.
 """
 from __future__ import annotations
 
@@ -38,7 +41,7 @@ import numpy as np
 
 from planetherm.errors import InputError
 
-__all__ = ["extrude", "layer_positions", "gear_mesh_3d", "sector_rank", "whole_rank", "END_FACES"]
+__all__ = ["extrude", "layer_positions", "gear_mesh_3d", "cyclic_rank", "END_FACES"]
 
 END_FACES = ("end_face_0", "end_face_1")
 
@@ -91,41 +94,30 @@ def _by_rank(nodes, rank, p):
     return np.take_along_axis(nodes, order, axis=0)
 
 
-def sector_rank(mesh2d, angle_rad: float, source: str = "cut_start", image: str = "cut_end"):
-    """Ranks of the plane sector's nodes: an ``image`` node takes its ``source`` node's (module
-    notes). The image nodes must be the source nodes rotated by ``angle_rad`` about the origin."""
-    from scipy.spatial import cKDTree
-
-    src = np.unique(mesh2d.facets[:, mesh2d.boundaries[source]])
-    img = np.unique(mesh2d.facets[:, mesh2d.boundaries[image]])
-    c, s = math.cos(angle_rad), math.sin(angle_rad)
-    x = mesh2d.p[:, src]
-    rot = np.vstack([c * x[0] - s * x[1], s * x[0] + c * x[1]])
-    d, j = cKDTree(mesh2d.p[:, img].T).query(rot.T)
-    if src.size != img.size or d.max() > 1e-9 * float(np.ptp(mesh2d.p, axis=1).max()):
-        raise RuntimeError(f"the nodes of {image!r} are not those of {source!r} rotated by "
-                           f"{angle_rad:.6g} rad")
-    rank = np.arange(mesh2d.p.shape[1])
-    rank[img[j]] = src
-    return rank
-
-
-def whole_rank(whole2d, sector2d, sector_ranks, z: int):
-    """Ranks of a whole gear's nodes built from ``sector2d`` rotated ``z`` times: each node takes
-    the rank of its preimage in the sector (found by rotating it back into the sector)."""
+def cyclic_rank(mesh2d, z: int):
+    """Ranks of the nodes of a plane mesh that repeats under rotations by 2π/z about the origin
+    (one sector −π/z ≤ θ ≤ π/z, or a whole gear built from it): every node takes the rank of its
+    class, the node of the wedge −π/z ≤ θ < π/z it is a rotated copy of; the classes are ordered by
+    the coordinates of that node (module notes), so a sector and its whole gear get the same ranks.
+    Raises ``RuntimeError`` if the mesh is not cyclic."""
     from scipy.spatial import cKDTree
 
     pitch = 2 * math.pi / z
-    x = whole2d.p
-    start = -0.5 * pitch  # the sector of mesh_sector: -π/z <= θ <= π/z
-    k = np.floor((np.arctan2(x[1], x[0]) - start) / pitch + 1e-12)
+    x = np.asarray(mesh2d.p, dtype=float)
+    scale = float(np.ptp(x, axis=1).max())
+    # wedge index, the wedge half-open at +π/z (a node on that cut is the next wedge's)
+    k = np.floor((np.arctan2(x[1], x[0]) + 0.5 * pitch) / pitch + 1e-9)
     a = -k * pitch
     back = np.vstack([np.cos(a) * x[0] - np.sin(a) * x[1], np.sin(a) * x[0] + np.cos(a) * x[1]])
-    d, j = cKDTree(sector2d.p.T).query(back.T)
-    if d.max() > 1e-9 * float(np.ptp(x, axis=1).max()):
-        raise RuntimeError(f"the whole gear is not the sector rotated {z} times (a node "
-                           f"{d.max():.2e} m from every sector node)")
-    return np.asarray(sector_ranks)[j]
+    reps = np.flatnonzero(k % z == 0)
+    d, j = cKDTree(back[:, reps].T).query(back.T)
+    if d.max() > 1e-9 * scale:
+        raise RuntimeError(f"the mesh does not repeat under rotations by 2π/{z} (a node "
+                           f"{d.max():.2e} m from every node of the first wedge)")
+    order = np.lexsort((back[1, reps], back[0, reps]))
+    rank_of_rep = np.empty(reps.size, dtype=np.int64)
+    rank_of_rep[order] = np.arange(reps.size)
+    return rank_of_rep[j]
 
 
 def extrude(mesh2d, face_width_m: float, layers: int = 6, grading: float = 1.0, rank=None):
@@ -160,11 +152,6 @@ def extrude(mesh2d, face_width_m: float, layers: int = 6, grading: float = 1.0, 
     if rank.shape != (n2,):
         raise InputError("rank", rank.shape, f"one rank per plane node ({n2},)")
     t2 = _by_rank(np.asarray(mesh2d.t, dtype=np.int64), rank, p2)
-    tied = np.hstack([np.sort(t2[[i, j]], axis=0)[:, rank[t2[i]] == rank[t2[j]]]
-                      for i, j in ((0, 1), (1, 2), (0, 2))] if n2 else [np.zeros((2, 0), int)])
-    if tied.size and np.unique(tied, axis=1).shape[1] != tied.shape[1]:
-        raise RuntimeError("an interior edge joins two nodes of equal rank (a periodic node and "
-                           "its image): its two prisms could be split differently")
     p = np.vstack([np.tile(p2, layers + 1), np.repeat(z, n2)[None, :]])
     a, b, c = t2  # sorted by rank
     tets = []
@@ -236,10 +223,6 @@ def gear_mesh_3d(gearset, gear: str, size_factor: float = 1.0, layers: int = 6,
             raise InputError("from_sector", False, "True for a sector")
         return extrude(gear_mesh(gearset, gear, size_factor, **plane_options), gearset.face_width_m,
                        layers, grading)
-    part = gear_mesh(gearset, gear, size_factor, sector=True, **plane_options)
-    z = gearset.teeth(gear)
-    rank = sector_rank(part, 2 * math.pi / z)
-    if sector:
-        return extrude(part, gearset.face_width_m, layers, grading, rank=rank)
-    whole = gear_mesh(gearset, gear, size_factor, **plane_options)
-    return extrude(whole, gearset.face_width_m, layers, grading, rank=whole_rank(whole, part, rank, z))
+    plane = gear_mesh(gearset, gear, size_factor, sector=sector, **plane_options)
+    return extrude(plane, gearset.face_width_m, layers, grading,
+                   rank=cyclic_rank(plane, gearset.teeth(gear)))

@@ -39,14 +39,20 @@ import numpy as np
 
 from planetherm import fem
 from planetherm.errors import InputError
-from planetherm.geometry.mesh3d import END_FACES, extrude, layer_positions, sector_rank
+from planetherm.geometry.mesh3d import END_FACES, cyclic_rank, extrude, layer_positions
 
 __all__ = ["Extruded3D", "WidthMeanHeat", "WidthMeanElastic", "PlaneStrainFE", "thermal_chain_3d",
            "MOUNTINGS"]
 
 MOUNTINGS = ("clamped", "radial")
-#: largest 3D sector elasticity problem solved directly (unknowns; see Extruded3D.solve_thermoelastic)
-SECTOR_DIRECT_MAX_DOFS = 60_000
+#: largest 3D elasticity problem of the chain solved directly (unknowns): on these gear meshes
+#: SuperLU (COLAMD) beat AMG-CG at every size measured (2 shared cores): sector 1.05e4 unknowns
+#: 2.4 s against 5.2 s, sector of 10 layers 5.3e4: 24 s against 39 s, whole ring of 2 layers 6.05e4:
+#: 1.0 s against 15 s (fem's own 3D default switches to AMG above 5e3, set for thick whole gears);
+#: heat likewise: sector 1.6e4 unknowns 2.8 s against 11.6 s, whole ring of 2 layers 1.6e4: 0.23 s
+#: against 3.7 s
+DIRECT_MAX_DOFS_3D_ELASTIC = 65_000
+DIRECT_MAX_DOFS_3D_HEAT = 20_000
 
 
 def _planar(coefficient):
@@ -169,14 +175,24 @@ class Extruded3D:
         self._meshes = {}      # id(plane mesh) -> (plane mesh, 3D mesh)
         self.elastic = {}      # id(plane mesh) -> last WidthMeanElastic
         self.heat_seconds = {}  # id(plane mesh) -> accumulated heat solve time (s)
+        self.teeth = {}         # id(plane mesh) -> teeth of a whole gear (cyclic ranks, see mesh)
 
     def mesh(self, plane, periodicity=None):
-        """The extruded mesh of ``plane`` (built once); a sector's cut faces are split alike
-        (:func:`planetherm.geometry.mesh3d.sector_rank`)."""
+        """The extruded mesh of ``plane`` (built once). A sector (``periodicity``) or a whole gear
+        of ``teeth[id(plane)]`` teeth built from the rotated sector gets the cyclic ranks of
+        :func:`planetherm.geometry.mesh3d.cyclic_rank` (cut faces split alike; the whole gear is
+        the 3D sector rotated); other meshes the node numbers."""
         entry = self._meshes.get(id(plane))
         if entry is None or entry[0] is not plane:
-            rank = None if periodicity is None else sector_rank(plane, periodicity.angle_rad,
-                                                                 periodicity.source, periodicity.image)
+            z = (periodicity.n_sectors if periodicity is not None else self.teeth.get(id(plane)))
+            rank = None
+            if z is not None:
+                try:
+                    rank = cyclic_rank(plane, z)
+                except RuntimeError:
+                    if periodicity is not None:
+                        raise
+                    rank = None  # a whole gear meshed from its whole outline: not cyclic node for node
             entry = self._meshes[id(plane)] = (plane, extrude(plane, self.face_width_m, self.layers,
                                                               self.grading, rank=rank))
         return entry[1]
@@ -198,6 +214,8 @@ class Extruded3D:
                 out.append(fem.FixedTemperature(bc.boundary, _planar(bc.value)))
         if end_faces is not None:
             out += [fem.Convection(n, _planar(end_faces.h), _planar(end_faces.t_inf)) for n in END_FACES]
+        if order == 1 and mesh.p.shape[1] <= DIRECT_MAX_DOFS_3D_HEAT:
+            kwargs.setdefault("solver", "direct")
         sol = fem.solve_heat(mesh, conductivity, out, order=order, **kwargs)
         dt = time.perf_counter() - t0
         self.heat_seconds[id(mesh2d)] = self.heat_seconds.get(id(mesh2d), 0.0) + dt
@@ -211,9 +229,7 @@ class Extruded3D:
         mesh = self.mesh(mesh2d, kwargs.get("periodicity"))
         if isinstance(temperature, WidthMeanHeat):
             temperature = temperature.solution
-        if kwargs.get("periodicity") is not None and 3 * mesh.p.shape[1] <= SECTOR_DIRECT_MAX_DOFS:
-            # a sector is thin across the cuts: SuperLU beats AMG-CG there (1.05e4 dofs 2.4 s
-            # against 5.2 s, 5.3e4 dofs 24 s against 39 s; 2 shared cores), unlike a whole gear
+        if 3 * mesh.p.shape[1] <= DIRECT_MAX_DOFS_3D_ELASTIC and getattr(temperature, "order", 1) == 1:
             kwargs.setdefault("solver", "direct")
         walls = [self._wall(item) for item in ((fixed,) if isinstance(fixed, (str, fem.FixedDisplacement))
                                                else fixed)]
@@ -260,6 +276,7 @@ def thermal_chain_3d(case, op, meshes: dict, settings) -> dict:
     from planetherm.validation.thermal_chain import LOADED_FLANKS, flank_samples, thermal_chain
 
     model = Extruded3D(case.gearset.face_width_m, settings.layers, ring_mounting=settings.ring_mounting)
+    model.teeth = {id(mesh): case.gearset.teeth(g) for g, mesh in meshes.items()}
     res = thermal_chain(case, op, meshes, settings, fe=model)
     for g, mesh in meshes.items():
         view = model.elastic[id(mesh)]

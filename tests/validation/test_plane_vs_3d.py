@@ -1,8 +1,10 @@
 """The run report's plane-vs-3D section: the values it states, read back from the HTML and checked
-against references outside validation/plane_vs_3d.py (coarse sectors: size factor 3, 2 layers).
+against references outside validation/plane_vs_3d.py (coarse sectors: size factor 4, 2 layers).
 
-References: the three chain results' raw flank arrays (the errors recomputed here from their
-definition); the plane-stress / plane-strain limits (a ring clamped over the whole outer wall is
+References: an independent 3D solve of the whole gears (the 3D chain on the whole-gear meshes,
+whose 3D mesh is the sector's rotated, so the fields must agree to the solver round-off); the
+three chain results' raw flank arrays (the errors recomputed here from their definition); the
+plane-stress / plane-strain limits (a ring clamped over the whole outer wall is
 bracketed by them, tests/validation/test_model3d.py: plane stress lets the rim grow axially,
 plane strain holds it everywhere); for free gears the bound (1 + ν)·(T spread)/(rise) on the
 plane-stress error (3D differs from plane stress only through the non-uniform part of T); the
@@ -26,6 +28,9 @@ from planetherm.validation.report_html import Report
 from planetherm.validation.thermal_chain import LOADED_FLANKS
 
 
+SF = 4.0
+
+
 @pytest.fixture(scope="module")
 def case():
     return planetherm.load_case()
@@ -35,8 +40,8 @@ def case():
 def stated(case, tmp_path_factory):
     tmp = tmp_path_factory.mktemp("p3d")
     op = case.operating_point
-    models = model_results(case, op, 3.0, 2, "clamped", Cache(tmp / "cache"))
-    st = statement_from_results(*models, op, case.lubricant.inlet_temperature_k, 3.0, 2, "clamped")
+    models = model_results(case, op, SF, 2, "clamped", Cache(tmp / "cache"))
+    st = statement_from_results(*models, op, case.lubricant.inlet_temperature_k, SF, 2, "clamped")
     rep = Report("t", "t")
     add_section(rep, st)
     text = rep.write(tmp / "r.html").read_text()
@@ -103,3 +108,27 @@ def test_stated_bulk_temperatures_and_d1(stated, case):
         assert _row(text, label, "Claim D1")[0] == ref.verdict
     assert ("does not depend" in text) == (st.d1_plane.verdict == st.d1_3d.verdict)
     assert set(st.nodes_3d) == set(LOADED_FLANKS)
+
+
+def test_stated_3d_values_are_those_of_the_whole_gear_3d_model(stated, case):
+    # the 3D column against the 3D chain on the whole gears (same density, no periodicity)
+    from planetherm.validation.thermal_chain import ChainSettings, thermal_chain
+    from planetherm.validation.thermal_sweep import build_meshes
+
+    (stress, strain, solid), st, text = stated
+    whole = thermal_chain(case, case.operating_point, build_meshes(case.gearset, SF),
+                          ChainSettings(size_factor=SF, model="3d", layers=2, sector=False))
+    for f in st.flanks:
+        tag = f"{f.gear}_{f.flank}"
+        for key, value in (("fe_dn", f.solid_mean_m), ("fe_dn_mid", f.solid_mid_m)):
+            w = np.asarray(whole[f"{key}_{tag}"])       # every tooth's flank samples
+            assert value == pytest.approx(w[np.argmax(np.abs(w))], rel=1e-6)
+        assert _num(_row(text, f.title)[2]) * 1e-6 == pytest.approx(f.solid_mean_m, rel=1e-3)
+    for t in st.temperatures:
+        assert t.solid_rise_k == pytest.approx(whole[f"T_{t.gear}_flank_mean"] - case.lubricant.inlet_temperature_k,
+                                               rel=1e-6)
+    r = whole["flank_r_ring_drive_flank"]
+    order = np.argsort(-r)
+    d1 = claims.check_d1(np.abs(r[order] - r[order][0]), whole["an_dn_ring_drive_flank"][order],
+                         whole["fe_dn_ring_drive_flank"][order])
+    assert d1.verdict == st.d1_3d.verdict
