@@ -11,7 +11,8 @@ solve_heat(mesh, conductivity, bcs, end_faces=None, order=1, ...) -> HeatSolutio
 solve_thermoelastic(mesh, temperature, material, fixed=(), plane="stress", t_ref=None, ...)
     -> ThermoelasticSolution
 Periodicity(angle_rad, source, image): solve on one sector of a cyclically symmetric body
-    (``periodicity=`` of both solvers; fields then evaluate anywhere on the whole body)
+    (``periodicity=`` of both solvers, plane and 3D; fields then evaluate anywhere on the whole
+    body)
 sample_along(field, points), profile_along(field, points, ...) -> Profile
 write_vtu(path, heat=None, elastic=None), write_xdmf(...)  (meshio, imported lazily)
 """

@@ -15,8 +15,8 @@ FE temperatures (their thermal deformation is analytic, fed by the FE radial tem
 profile), so that the report can say which conclusions depend on plane against 3D.
 
 Resolution: size factor :data:`SIZE_FACTOR` with :data:`LAYERS` graded layers. Checked against
-size factor 0.5 with 10 layers at the reference point (CHANGELOG, docs/model.md §FE 3D): the
-stated errors move by at most 0.2 percentage points; each gear's 3D sector chain takes seconds.
+size factor 0.5 with 10 layers at the reference point (docs/fe-3d.md): the stated errors are
+within 0.1 percentage point of those there; each gear's 3D sector chain takes a few seconds.
 """
 from __future__ import annotations
 
