@@ -256,7 +256,8 @@ def run_compare(case, outdir: Path, size_factor: float = 1.0, cache_dir=None, fu
         mount = {"clamped": "clamped in all three directions (fixed support)",
                  "radial": "held radially only (axial and circumferential motion free)"}[ring_mounting]
         rep.section("Plane models against 3D")
-        rep.text(f"All three models on the meshes of size factor {sf3:g}; 3D: {layers} layers over the "
+        rep.text(f"All three models on the sector meshes (one tooth pitch per gear, rotational periodicity) of "
+                 f"size factor {sf3:g}; 3D: the plane sector extruded into {layers} layers over the "
                  f"{case.gearset.face_width_m * 1e3:g} mm face width, graded toward the end faces; ring outer "
                  f"wall {mount}. '3D solve' is the wall-clock time of the gear's 3D solves (every heat "
                  "solve of the analytic–FE loop and the thermoelastic one).")

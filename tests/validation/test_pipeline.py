@@ -77,8 +77,9 @@ def test_rerun_resumes_from_cache(quick_run):
     # Ω, 8 variants of the sensitivity tornado at the reference point, and the case point on the two
     # coarser meshes of the report's mesh-resolution (GCI) row, and the operating maps' thermal grid
     # of 5 speeds (1000, 3000, 7500, 12500, 20000 rpm) × 3 torques less the 2 points at 100 N·m
-    # the speed sweep already has
-    assert stamp == again and len(stamp) == 5 + 5 + 3 + 8 + 2 + 13
+    # the speed sweep already has, and the 3D model of the report's plane-vs-3D statement (its
+    # plane-stress model is the reference point's, its plane-strain model cached apart)
+    assert stamp == again and len(stamp) == 5 + 5 + 3 + 8 + 2 + 13 + 1
     assert json.loads((quick_run / "data" / "run.json").read_text())["profile"]["name"] == "quick"
 
 
@@ -171,3 +172,10 @@ def test_run_folder_fields_open_in_meshio_with_names_and_units(quick_run):
     os.umask(mask)
     # what open() gives (0644 under the usual umask 022), not mkstemp's 0600
     assert (quick_run / "report.html").stat().st_mode & 0o777 == 0o666 & ~mask
+
+
+def test_report_states_the_plane_model_against_3d(quick_run):
+    # the values of the section are tested in test_plane_vs_3d.py; here: the run hooks it in
+    html = (quick_run / "report.html").read_text()
+    assert "Plane model against 3D at the reference point" in html
+    assert "D1 judged against" in html and "3D sector chain" in html
