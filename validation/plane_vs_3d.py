@@ -163,8 +163,8 @@ def add_section(rep, st: PlaneVs3D) -> None:
              f"plane-stress FE: {st.d1_plane.verdict}; against the 3D FE: {st.d1_3d.verdict} — "
              + ("the verdict depends on plane against 3D." if st.d1_depends_on_model else
                 "the verdict does not depend on plane against 3D.")
-             + " Only D1 compares FE displacements; the other conclusions (T1–T3, B1–B3, K1–K2, N1–N5) use the "
-             "FE temperatures and analytic deformation, so they depend on plane against 3D only through the "
+             + " Only D1 compares FE displacements; the other conclusions (T1–T3, B1–B3, K1–K2, N1–N5) use "
+             "the FE temperatures and analytic deformation, so they depend on plane against 3D only through the "
              f"temperatures: the 3D chain changes Δj by at most {max(ch['dj_sp'], ch['dj_pr']):.2f} % and the "
              f"coupled stiffness by at most {max(ch['kc_sp'], ch['kc_pr']):.3f} % here.")
     rep.table(["flank", ("plane stress", "µm"), ("plane strain", "µm"), ("3D width mean", "µm"),
@@ -172,7 +172,8 @@ def add_section(rep, st: PlaneVs3D) -> None:
                ("plane strain max", "%"), ("plane strain RMS", "%")],
               [[f.title, f.stress_m * 1e6, f.strain_m * 1e6, f.solid_mean_m * 1e6, f.solid_mid_m * 1e6,
                 f.stress_max_pct, f.stress_rms_pct, f.strain_max_pct, f.strain_rms_pct] for f in st.flanks],
-              caption="Flank-normal thermal displacement of largest magnitude and the plane models' error against 3D")
+              caption="Flank-normal thermal displacement of largest magnitude and the plane models' error "
+                      "against 3D")
     rep.table(["gear", ("plane rise", "K"), ("3D rise", "K"), ("plane − 3D", "% of the 3D rise"),
                ("3D sector chain", "s"), "3D nodes (sector)"],
               [[t.gear, t.plane_rise_k, t.solid_rise_k, t.difference_pct, st.seconds_3d[t.gear],

@@ -124,9 +124,9 @@ def test_stated_3d_values_are_those_of_the_whole_gear_3d_model(stated, case):
             w = np.asarray(whole[f"{key}_{tag}"])       # every tooth's flank samples
             assert value == pytest.approx(w[np.argmax(np.abs(w))], rel=1e-6)
         assert _num(_row(text, f.title)[2]) * 1e-6 == pytest.approx(f.solid_mean_m, rel=1e-3)
+    t_oil = case.lubricant.inlet_temperature_k
     for t in st.temperatures:
-        assert t.solid_rise_k == pytest.approx(whole[f"T_{t.gear}_flank_mean"] - case.lubricant.inlet_temperature_k,
-                                               rel=1e-6)
+        assert t.solid_rise_k == pytest.approx(whole[f"T_{t.gear}_flank_mean"] - t_oil, rel=1e-6)
     r = whole["flank_r_ring_drive_flank"]
     order = np.argsort(-r)
     d1 = claims.check_d1(np.abs(r[order] - r[order][0]), whole["an_dn_ring_drive_flank"][order],
