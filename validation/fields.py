@@ -14,9 +14,10 @@ Fields at the mesh vertices (plane model, z = 0; the planet is the one modelled 
 ``displacement_m`` (3 components, u_z = 0), ``stress_xx_Pa``, ``stress_yy_Pa``, ``stress_xy_Pa``,
 ``stress_zz_Pa``, ``von_mises_stress_Pa`` (vertex averages, :meth:`ThermoelasticSolution.nodal_stress`);
 coordinates in m. With the pipeline's one-pitch sector models (cyclic symmetry) the sector's
-fields are turned round to the whole gear (vectors and the in-plane stress tensor rotated with
-it); the nodes on the cuts then appear twice. With ``--model 3d`` (whole gears extruded over the
-face width, :mod:`planetherm.validation.model3d`) the files hold the 3D fields on tetrahedra:
+fields are turned round to the whole gear (vectors and the stress tensor rotated with it); the
+nodes on the cuts then appear twice. With ``--model 3d`` (the gears extruded over the face width,
+:mod:`planetherm.validation.model3d`; 3D sectors turned round the same way) the files hold the 3D
+fields on tetrahedra:
 the same names, ``displacement_m`` with its u_z, and the two further shear stresses
 ``stress_yz_Pa`` and ``stress_xz_Pa`` (:data:`FIELD_UNITS_3D`). Values are stored as float32 (7 significant digits: 2e-5 K at 350 K), enough
 for pictures and probes and a quarter of the size of float64 over a sweep.
@@ -93,7 +94,7 @@ class FieldSink:
         nv = mesh.nvertices
         p, t = mesh.p[:, :nv].T, mesh.t.T.astype(np.int64)
         n = int(self.copies.get(gear, 1))
-        if n > 1:  # a one-pitch plane sector (cyclic symmetry): rotate it round to the whole gear
+        if n > 1:  # a one-pitch sector (cyclic symmetry): rotate it round to the whole gear
             p, t, data = _whole_gear(p, t, data, n)
         for name, value in data.items():
             self.arrays[f"{gear}.{name}"] = value
@@ -102,13 +103,14 @@ class FieldSink:
 
 
 def _whole_gear(p, t, data, n):
-    """Copies k = 0..n−1 of a sector turned by 2πk/n: vectors and the in-plane stress tensor turn
-    with it (σ' = R σ Rᵀ), σ_zz and von Mises are invariant. Nodes on the cuts appear twice."""
+    """Copies k = 0..n−1 of a sector turned by 2πk/n about the z axis: vectors and the stress
+    tensor turn with it (σ' = R σ Rᵀ: the in-plane block, and (σ_xz, σ_yz) as a vector), z, σ_zz and
+    von Mises are invariant. Nodes on the cuts appear twice. Plane (n, 2) or 3D (n, 3) points."""
     pts, tris, out = [], [], {k: [] for k in data}
     for k in range(n):
         a = 2 * np.pi * k / n
         c, s = np.cos(a), np.sin(a)
-        pts.append(np.column_stack([c * p[:, 0] - s * p[:, 1], s * p[:, 0] + c * p[:, 1]]))
+        pts.append(np.column_stack([c * p[:, 0] - s * p[:, 1], s * p[:, 0] + c * p[:, 1], *p[:, 2:].T]))
         tris.append(t + k * len(p))
         for name, v in data.items():
             if name == "displacement_m":
@@ -118,6 +120,9 @@ def _whole_gear(p, t, data, n):
                 v = {"stress_xx_Pa": c * c * sxx - 2 * c * s * sxy + s * s * syy,
                      "stress_yy_Pa": s * s * sxx + 2 * c * s * sxy + c * c * syy,
                      "stress_xy_Pa": c * s * (sxx - syy) + (c * c - s * s) * sxy}[name]
+            elif name in ("stress_xz_Pa", "stress_yz_Pa"):
+                sxz, syz = (data[f"stress_{q}_Pa"].astype(float) for q in ("xz", "yz"))
+                v = c * sxz - s * syz if name == "stress_xz_Pa" else s * sxz + c * syz
             out[name].append(np.asarray(v, dtype=np.float32))
     return np.vstack(pts), np.vstack(tris), {k: np.concatenate(v) for k, v in out.items()}
 

@@ -12,6 +12,12 @@ mean over the face width (the quantity a plane model approximates), Gauss–Lege
 ``order + 1`` points per layer; at 3D points (3, N) the field itself; ``mid_plane=True`` gives
 the value at z = b/2. Heat balances are per metre of face width like the plane ones.
 
+Sector models: a plane sector mesh (one tooth pitch, ``cut_start``/``cut_end``) and the chain's
+``periodicity`` give the 3D sector (its cut faces split alike, geometry/mesh3d.py) solved with
+the 3D periodicity of :mod:`planetherm.fem`; the views then answer anywhere on the whole gear.
+This is the default of the 3D chain (``ChainSettings(model="3d")``); whole gears stay available
+(``sector=False``) and give the same fields to round-off (tests/fem/test_3d_periodic.py).
+
 Mounting of the ring's outer wall (the chain holds it in the housing, u = ε x on the wall with
 ε the housing's free thermal strain): ``"clamped"`` prescribes all three components (u_z = 0;
 the study's ANSYS "fixed support", which also holds the rim axially); ``"radial"`` prescribes
@@ -33,12 +39,20 @@ import numpy as np
 
 from planetherm import fem
 from planetherm.errors import InputError
-from planetherm.geometry.mesh3d import END_FACES, extrude, layer_positions
+from planetherm.geometry.mesh3d import END_FACES, cyclic_rank, extrude, layer_positions
 
 __all__ = ["Extruded3D", "WidthMeanHeat", "WidthMeanElastic", "PlaneStrainFE", "thermal_chain_3d",
            "MOUNTINGS"]
 
 MOUNTINGS = ("clamped", "radial")
+#: largest 3D elasticity problem of the chain solved directly (unknowns): on these gear meshes
+#: SuperLU (COLAMD) beat AMG-CG at every size measured (2 shared cores): sector 1.05e4 unknowns
+#: 2.4 s against 5.2 s, sector of 10 layers 5.3e4: 24 s against 39 s, whole ring of 2 layers 6.05e4:
+#: 1.0 s against 15 s (fem's own 3D default switches to AMG above 5e3, set for thick whole gears);
+#: heat likewise: sector 1.6e4 unknowns 2.8 s against 11.6 s, whole ring of 2 layers 1.6e4: 0.23 s
+#: against 3.7 s
+DIRECT_MAX_DOFS_3D_ELASTIC = 65_000
+DIRECT_MAX_DOFS_3D_HEAT = 20_000
 
 
 def _planar(coefficient):
@@ -46,12 +60,6 @@ def _planar(coefficient):
     if callable(coefficient):
         return lambda x: coefficient(np.asarray(x)[:2])
     return coefficient
-
-
-def _no_periodicity(periodicity):
-    if periodicity is not None:
-        raise InputError("periodicity", periodicity, "None: 3D sector models are not available yet "
-                         "(run the 3D chain on whole gears, ChainSettings(sector=False))")
 
 
 class _WidthMean:
@@ -167,13 +175,26 @@ class Extruded3D:
         self._meshes = {}      # id(plane mesh) -> (plane mesh, 3D mesh)
         self.elastic = {}      # id(plane mesh) -> last WidthMeanElastic
         self.heat_seconds = {}  # id(plane mesh) -> accumulated heat solve time (s)
+        self.teeth = {}         # id(plane mesh) -> teeth of a whole gear (cyclic ranks, see mesh)
 
-    def mesh(self, plane):
-        """The extruded mesh of ``plane`` (built once)."""
+    def mesh(self, plane, periodicity=None):
+        """The extruded mesh of ``plane`` (built once). A sector (``periodicity``) or a whole gear
+        of ``teeth[id(plane)]`` teeth built from the rotated sector gets the cyclic ranks of
+        :func:`planetherm.geometry.mesh3d.cyclic_rank` (cut faces split alike; the whole gear is
+        the 3D sector rotated); other meshes the node numbers."""
         entry = self._meshes.get(id(plane))
         if entry is None or entry[0] is not plane:
+            z = (periodicity.n_sectors if periodicity is not None else self.teeth.get(id(plane)))
+            rank = None
+            if z is not None:
+                try:
+                    rank = cyclic_rank(plane, z)
+                except RuntimeError:
+                    if periodicity is not None:
+                        raise
+                    rank = None  # a whole gear meshed from its whole outline: not cyclic node for node
             entry = self._meshes[id(plane)] = (plane, extrude(plane, self.face_width_m, self.layers,
-                                                              self.grading))
+                                                              self.grading, rank=rank))
         return entry[1]
 
     def _mean(self, order):
@@ -181,9 +202,8 @@ class Extruded3D:
 
     def solve_heat(self, mesh2d, conductivity, bcs, end_faces=None, order=1, **kwargs):
         """:func:`planetherm.fem.solve_heat` on the extruded mesh; returns a :class:`WidthMeanHeat`."""
-        _no_periodicity(kwargs.pop("periodicity", None))
         t0 = time.perf_counter()
-        mesh = self.mesh(mesh2d)
+        mesh = self.mesh(mesh2d, kwargs.get("periodicity"))
         out = []
         for bc in bcs:
             if isinstance(bc, fem.HeatFlux):
@@ -194,6 +214,8 @@ class Extruded3D:
                 out.append(fem.FixedTemperature(bc.boundary, _planar(bc.value)))
         if end_faces is not None:
             out += [fem.Convection(n, _planar(end_faces.h), _planar(end_faces.t_inf)) for n in END_FACES]
+        if order == 1 and mesh.p.shape[1] <= DIRECT_MAX_DOFS_3D_HEAT:
+            kwargs.setdefault("solver", "direct")
         sol = fem.solve_heat(mesh, conductivity, out, order=order, **kwargs)
         dt = time.perf_counter() - t0
         self.heat_seconds[id(mesh2d)] = self.heat_seconds.get(id(mesh2d), 0.0) + dt
@@ -203,11 +225,12 @@ class Extruded3D:
         """:func:`planetherm.fem.solve_thermoelastic` on the extruded mesh (``plane`` keyword
         of the plane model ignored); walls named in ``fixed`` mounted as ``ring_mounting``."""
         kwargs.pop("plane", None)
-        _no_periodicity(kwargs.pop("periodicity", None))
         t0 = time.perf_counter()
-        mesh = self.mesh(mesh2d)
+        mesh = self.mesh(mesh2d, kwargs.get("periodicity"))
         if isinstance(temperature, WidthMeanHeat):
             temperature = temperature.solution
+        if 3 * mesh.p.shape[1] <= DIRECT_MAX_DOFS_3D_ELASTIC and getattr(temperature, "order", 1) == 1:
+            kwargs.setdefault("solver", "direct")
         walls = [self._wall(item) for item in ((fixed,) if isinstance(fixed, (str, fem.FixedDisplacement))
                                                else fixed)]
         sol = fem.solve_thermoelastic(mesh, temperature, material, fixed=walls, t_ref=t_ref, **kwargs)
@@ -257,6 +280,7 @@ def thermal_chain_3d(case, op, meshes: dict, settings, fields=None):
     from planetherm.validation.thermal_chain import flank_samples, thermal_chain
 
     model = Extruded3D(case.gearset.face_width_m, settings.layers, ring_mounting=settings.ring_mounting)
+    model.teeth = {id(mesh): case.gearset.teeth(g) for g, mesh in meshes.items()}
     res = thermal_chain(case, op, meshes, settings, fe=model, fields=fields)
     gears = {}
     for g, mesh in meshes.items():

@@ -99,8 +99,9 @@ def test_compare_report_shows_the_three_models(models, case, cache_dir, tmp_path
     assert (args.layers, args.ring_mounting, args.size_factor_3d, args.no_3d) == (4, "radial", 2.5, False)
     assert cli.build_parser().parse_args(["run", "--model", "3d"]).model == "3d"
     assert ChainSettings(model="3d", sector=False).model == "3d"
-    with pytest.raises(InputError, match="sector"):  # no 3D sector models yet
-        ChainSettings(model="3d")
+    assert ChainSettings(model="3d").sector          # 3D sectors by default
+    with pytest.raises(InputError, match="layers"):
+        ChainSettings(model="3d", layers=0)
 
 
 def test_3d_chain_writes_3d_fields_that_open_in_meshio(models, case, cache_dir, tmp_path):
@@ -113,7 +114,7 @@ def test_3d_chain_writes_3d_fields_that_open_in_meshio(models, case, cache_dir, 
     from planetherm.validation.thermal_sweep import ThermalSweep
 
     solid = models[2]
-    settings = ChainSettings(size_factor=3.0, model="3d", layers=2, ring_mounting="clamped", sector=False)
+    settings = ChainSettings(size_factor=3.0, model="3d", layers=2, ring_mounting="clamped")
     op = case.operating_point  # 5000 rpm, 100 N·m: condition 1's torque and condition 2's speed
     assert (op.sun_speed_rad_per_s, op.sun_torque_n_m) == (case.sweeps.torque_speed_rad_per_s,
                                                            case.sweeps.speed_torque_n_m)
@@ -125,7 +126,8 @@ def test_3d_chain_writes_3d_fields_that_open_in_meshio(models, case, cache_dir, 
         m = meshio.read(tmp_path / "fields" / f"{g}_5000rpm_100Nm.vtu")
         assert [c.type for c in m.cells] == ["tetra"] and m.points.shape[1] == 3
         assert set(m.point_data) == set(FIELD_UNITS_3D)
-        assert len(m.points) == solid.gears[g].fe3d_nodes
+        # the 3D sector turned round to the whole gear: z copies of its nodes
+        assert len(m.points) == case.gearset.teeth(g) * solid.gears[g].fe3d_nodes
         t = m.point_data["temperature_K"].astype(float)
         t_max = solid.gears[g].max_temperature_k
         assert abs(t.max() - t_max) < 1e-3 * t_max                      # K, float32 storage
@@ -145,13 +147,14 @@ def test_3d_chain_writes_3d_fields_that_open_in_meshio(models, case, cache_dir, 
 
 def test_3d_reference_fields_are_drawn_at_mid_face_width(models, case, cache_dir, tmp_path):
     # the report's field maps of a 3D run: the node layer at z = b/2 (2 layers, cosine grading:
-    # z = 0, b/2, b) is a copy of the plane mesh, the same nodes and triangles as the plane
-    # whole-gear mesh of the size factor (reference: build_meshes, independent of the 3D model)
+    # z = 0, b/2, b) is a copy of the plane mesh: the 3D sector's layer turned round to the whole
+    # gear has the plane whole-gear mesh's triangles and, once the cut nodes written twice are
+    # merged, its nodes (reference: build_meshes, independent of the 3D model)
     from planetherm.validation.field_figures import field_figures
     from planetherm.validation.fields import load_fields, mid_plane
     from planetherm.validation.thermal_sweep import build_meshes, field_key
 
-    settings = ChainSettings(size_factor=3.0, model="3d", layers=2, ring_mounting="clamped", sector=False)
+    settings = ChainSettings(size_factor=3.0, model="3d", layers=2, ring_mounting="clamped")
     cache = Cache(cache_dir)
     fields = load_fields(cache, field_key(case, case.operating_point, settings, cache), case, settings)
     plane = build_meshes(case.gearset, 3.0)
@@ -159,8 +162,9 @@ def test_3d_reference_fields_are_drawn_at_mid_face_width(models, case, cache_dir
     for g in GEARS:
         p, tri, data = mid[g]
         assert np.allclose(p[:, 2], case.gearset.face_width_m / 2, rtol=0, atol=1e-12)
-        assert len(p) == plane[g].nvertices and len(tri) == plane[g].t.shape[1]
-        assert np.allclose(np.sort(p[:, 0]), np.sort(plane[g].p[0]), rtol=0, atol=1e-12)
+        merged = np.unique(np.round(p[:, :2], 10), axis=0)        # 0.1 nm: far below an element
+        assert len(merged) == plane[g].nvertices and len(tri) == plane[g].t.shape[1]
+        assert np.allclose(np.sort(merged[:, 0]), np.sort(plane[g].p[0]), rtol=0, atol=1e-9)
         # the slice's values are the 3D field's at those nodes: within the volume's range
         t_all = fields[g][2]["temperature_K"]
         assert t_all.min() <= data["temperature_K"].min() and data["temperature_K"].max() <= t_all.max()

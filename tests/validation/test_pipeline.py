@@ -76,8 +76,9 @@ def test_rerun_resumes_from_cache(quick_run):
     # Ω, 8 variants of the sensitivity tornado at the reference point, and the case point on the two
     # coarser meshes of the report's mesh-resolution (GCI) row, and the operating maps' thermal grid
     # of 5 speeds (1000, 3000, 7500, 12500, 20000 rpm) × 3 torques less the 2 points at 100 N·m
-    # the speed sweep already has
-    assert stamp == again and len(stamp) == 5 + 5 + 3 + 8 + 2 + 13
+    # the speed sweep already has, and the 3D model of the report's plane-vs-3D statement (its
+    # plane-stress model is the reference point's, its plane-strain model cached apart)
+    assert stamp == again and len(stamp) == 5 + 5 + 3 + 8 + 2 + 13 + 1
     assert json.loads((quick_run / "data" / "run.json").read_text())["profile"]["name"] == "quick"
 
 
@@ -296,3 +297,10 @@ def test_dynamics_scales_beside_every_diagram_equal_the_hand_values(quick_run):
                 assert np.allclose(ds["sun_speed_rad_per_s"].values, om * w_n * (1 + 96 / 24) / 96, rtol=1e-9)
             if name.endswith("_original"):  # the original system keeps the cold half backlash b_c
                 assert np.allclose(ds["half_backlash_dimensionless"].values[:, 0], 1.0, rtol=1e-9)
+
+
+def test_report_states_the_plane_model_against_3d(quick_run):
+    # the values of the section are tested in test_plane_vs_3d.py; here: the run hooks it in
+    html = (quick_run / "report.html").read_text()
+    assert "Plane model against 3D at the reference point" in html
+    assert "D1 judged against" in html and "3D sector chain" in html

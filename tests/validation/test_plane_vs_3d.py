@@ -1,0 +1,138 @@
+"""The run report's plane-vs-3D section: the values it states, read back from the HTML and checked
+against references outside validation/plane_vs_3d.py (coarse sectors: size factor 4, 2 layers).
+
+References: an independent 3D solve of the whole gears (the 3D chain on the whole-gear meshes,
+whose 3D mesh is the sector's rotated, so the fields must agree to the solver round-off); the
+three chain results' raw flank arrays (the errors recomputed here from their definition); the
+plane-stress / plane-strain limits (a ring clamped over the whole outer wall is
+bracketed by them, tests/validation/test_model3d.py: plane stress lets the rim grow axially,
+plane strain holds it everywhere); for free gears the bound (1 + ν)·(T spread)/(rise) on the
+plane-stress error (3D differs from plane stress only through the non-uniform part of T); the
+end-face Biot estimate Bi/3 of the rise for the bulk temperature (tests/fem/test_3d_limits.py);
+and claim D1 recomputed by claims.check_d1 on each model's arrays.
+"""
+import html
+import re
+
+import numpy as np
+import pytest
+
+import planetherm
+from planetherm import analytic as an
+from planetherm.geometry import gear_radii
+from planetherm.validation import claims
+from planetherm.validation.cache import Cache
+from planetherm.validation.compare import model_results
+from planetherm.validation.plane_vs_3d import add_section, statement_from_results
+from planetherm.validation.report_html import Report
+from planetherm.validation.thermal_chain import LOADED_FLANKS
+
+
+SF = 4.0
+
+
+@pytest.fixture(scope="module")
+def case():
+    return planetherm.load_case()
+
+
+@pytest.fixture(scope="module")
+def stated(case, tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("p3d")
+    op = case.operating_point
+    models = model_results(case, op, SF, 2, "clamped", Cache(tmp / "cache"))
+    st = statement_from_results(*models, op, case.lubricant.inlet_temperature_k, SF, 2, "clamped")
+    rep = Report("t", "t")
+    add_section(rep, st)
+    text = rep.write(tmp / "r.html").read_text()
+    return models, st, text
+
+
+def _row(text, title, table="Flank-normal"):
+    """The cells of the row that starts with ``title`` in the table whose caption has ``table``."""
+    text = text[text.index(table):]
+    text = text[:text.index("</table>")]
+    m = re.search(r"<tr><td>" + re.escape(html.escape(title)) + r"</td>(.*?)</tr>", text)
+    assert m, title
+    return [html.unescape(c) for c in re.findall(r"<td[^>]*>(.*?)</td>", m.group(1))]
+
+
+def _num(cell):
+    return float(cell.replace("−", "-"))
+
+
+def test_stated_flank_errors_are_those_of_the_three_models(stated, case):
+    (stress, strain, solid), st, text = stated
+    nu = case.material.poisson_ratio
+    for f in st.flanks:
+        cells = [_num(c) for c in _row(text, f.title)]
+        a, p, s = (np.asarray(r.gears[f.gear].loaded_flanks[f.flank].fe_normal_displacement_m)
+                   for r in (stress, strain, solid))
+        scale = np.max(np.abs(s))
+        # the errors, recomputed from their definition (% of the largest 3D magnitude)
+        expect = [100 * np.max(np.abs(a - s)) / scale, 100 * np.sqrt(np.mean((a - s) ** 2)) / scale,
+                  100 * np.max(np.abs(p - s)) / scale, 100 * np.sqrt(np.mean((p - s) ** 2)) / scale]
+        assert cells[4:8] == pytest.approx(expect, rel=1e-3, abs=1e-4)   # 4 significant digits
+        assert cells[2] * 1e-6 == pytest.approx(s[np.argmax(np.abs(s))], rel=1e-3)
+        if f.gear == "ring":
+            # bracketed by the plane limits (signed), so plane stress and strain err on either side
+            assert cells[0] < cells[2] < cells[1]
+        else:
+            t_ref = an.case_materials(case)[f.gear].reference_temperature_k
+            gr = solid.gears[f.gear]
+            spread = ((gr.max_temperature_k - np.min(gr.profile_delta_t_k + t_ref))
+                      / (gr.flank_mean_temperature_k - t_ref))
+            assert cells[4] < 100 * (1 + nu) * spread
+            assert cells[6] > cells[4]          # plane strain is the wrong limit for a free gear
+
+
+def test_stated_bulk_temperatures_and_d1(stated, case):
+    (stress, strain, solid), st, text = stated
+    gs, t_oil = case.gearset, case.lubricant.inlet_temperature_k
+    w = case.operating_point.sun_speed_rad_per_s
+    for g in ("sun", "planet", "ring"):
+        cells = _row(text, g, "Bulk temperature")
+        plane_rise, solid_rise, pct = (_num(c) for c in cells[:3])
+        assert solid_rise == pytest.approx(solid.gears[g].flank_mean_temperature_k - t_oil, rel=1e-3)
+        assert plane_rise == pytest.approx(stress.gears[g].flank_mean_temperature_k - t_oil, rel=1e-3)
+        k = an.case_materials(case)[g].conductivity_w_per_m_k
+        rad = gear_radii(gs, g)
+        r = np.linspace(min(rad.root_m, rad.tip_m), max(rad.root_m, rad.tip_m), 50)
+        bi = float(np.max(an.case_end_face_htc(case, g, r, w))) * gs.face_width_m / (2 * k)
+        assert abs(pct) <= 100 * bi / 3
+        assert _num(cells[3]) > 0 and int(cells[4]) > 0          # 3D time (s), sector nodes
+    for label, res in (("plane-stress FE (the run's model)", stress), ("3D FE (width mean)", solid)):
+        ring = res.gears["ring"].loaded_flanks["drive_flank"]
+        r = ring.radius_m
+        order = np.argsort(-r)
+        ref = claims.check_d1(np.abs(r[order] - r[order][0]), ring.analytic_normal_displacement_m[order],
+                              ring.fe_normal_displacement_m[order])
+        assert _row(text, label, "Claim D1")[0] == ref.verdict
+    assert ("does not depend" in text) == (st.d1_plane.verdict == st.d1_3d.verdict)
+    assert set(st.nodes_3d) == set(LOADED_FLANKS)
+
+
+def test_stated_3d_values_are_those_of_the_whole_gear_3d_model(stated, case):
+    # the 3D column against the 3D chain on the whole gears (same density, no periodicity)
+    from planetherm.validation.thermal_chain import ChainSettings, thermal_chain
+    from planetherm.validation.thermal_sweep import build_meshes
+
+    (stress, strain, solid), st, text = stated
+    whole = thermal_chain(case, case.operating_point, build_meshes(case.gearset, SF),
+                          ChainSettings(size_factor=SF, model="3d", layers=2, sector=False))
+    for f in st.flanks:
+        lf = whole.gears[f.gear].loaded_flanks[f.flank]
+        for w, value in ((lf.fe_normal_displacement_m, f.solid_mean_m),
+                         (lf.fe_mid_plane_normal_displacement_m, f.solid_mid_m)):
+            w = np.asarray(w)       # every tooth's flank samples
+            assert value == pytest.approx(w[np.argmax(np.abs(w))], rel=1e-6)
+        assert _num(_row(text, f.title)[2]) * 1e-6 == pytest.approx(f.solid_mean_m, rel=1e-3)
+    t_oil = case.lubricant.inlet_temperature_k
+    for t in st.temperatures:
+        assert t.solid_rise_k == pytest.approx(whole.gears[t.gear].flank_mean_temperature_k - t_oil, rel=1e-6)
+    ring = whole.gears["ring"].loaded_flanks["drive_flank"]
+    r = ring.radius_m
+    order = np.argsort(-r)
+    d1 = claims.check_d1(np.abs(r[order] - r[order][0]), ring.analytic_normal_displacement_m[order],
+                         ring.fe_normal_displacement_m[order])
+    assert d1.verdict == st.d1_3d.verdict
