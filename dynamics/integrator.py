@@ -95,6 +95,11 @@ def no_jacobian(t, y, p, J):  # pragma: no cover - placeholder when no Jacobian 
     J[:, :] = 0.0
 
 
+@numba.njit(RHS_SIGNATURE, cache=True)
+def no_events(t, y, p, out):  # pragma: no cover - placeholder when no switching function is used
+    pass
+
+
 def _as_rhs(f):
     """Return a numba dispatcher compiled for :data:`RHS_SIGNATURE`."""
     if isinstance(f, numba.core.registry.CPUDispatcher):
@@ -102,6 +107,16 @@ def _as_rhs(f):
             f.compile(RHS_SIGNATURE)
         return f
     return numba.njit(RHS_SIGNATURE)(f)
+
+
+def _as_events(events, n_events):
+    """(compiled switching function, count) for the kernels; (no_events, 0) without one."""
+    if events is None:
+        return no_events, 0
+    if isinstance(n_events, bool) or not isinstance(n_events, (int, np.integer)) or n_events < 1:
+        from planetherm.errors import InputError
+        raise InputError("n_events", n_events, "an integer >= 1 when events is given")
+    return _as_rhs(events), int(n_events)
 
 
 def _as_jac(jac):
@@ -177,13 +192,86 @@ def _rms(v):
     return np.sqrt(s / v.size)
 
 
-def _dopri_kernel(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period, sw_phases,
-                 sw_times, t_eval, y_eval, i_eval, stats):
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _dense_coefficients(k1, k3, k4, k5, k6, k7, Q):
+    """Coefficients of scipy's 4th-order continuous extension on the current step."""
+    for i in range(k1.size):
+        for k in range(4):
+            Q[i, k] = (k1[i] * _P[0, k] + k3[i] * _P[2, k] + k4[i] * _P[3, k]
+                       + k5[i] * _P[4, k] + k6[i] * _P[5, k] + k7[i] * _P[6, k])
+
+
+#: a cut step ends this fraction of the step past the located root: the kink is crossed by a
+#: sliver, on which the tangent of the variational equations (whose right-hand side jumps there)
+#: is only first-order accurate; 1e-3 cost the LLE more steps than it saved, 1e-6 does not
+_CUT_MARGIN = 1e-6
+#: retries per step up to a located kink (more were never used in the planetary benchmark)
+_MAX_CUTS = 2
+#: cuts that keep more than this fraction of the step are not worth a retry
+_CUT_MAX = 0.9
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _event_cut(g, n_g, t, h, y, ynew, p, k1, k3, k4, k5, k6, k7, Q, ytmp, g0, g1, gm):
+    """Fraction of the rejected step [t, t + h] at which to retry it, or 2.0 (no sign change).
+
+    The earliest root θ* of the switching functions ``g`` along the step's continuous extension
+    (regula falsi, Illinois variant: Dahlquist & Björck, *Numerical Methods*, §6.2) plus
+    :data:`_CUT_MARGIN`: a kink of the vector field in the state (a backlash boundary) is where
+    an explicit Runge–Kutta step loses its order, so the rejected step is retried up to just
+    past it instead of being shrunk blindly by the controller."""
+    g(t, y, p, g0)
+    g(t + h, ynew, p, g1)
+    first = 2.0
+    have_q = False
+    for c in range(n_g):
+        a0, b0 = g0[c], g1[c]
+        if a0 == 0.0 or not (a0 * b0 < 0.0):
+            continue
+        if not have_q:
+            _dense_coefficients(k1, k3, k4, k5, k6, k7, Q)
+            have_q = True
+        lo, hi, glo, ghi = 0.0, 1.0, a0, b0
+        side = 0
+        x = lo
+        for _ in range(12):
+            x = (lo * ghi - hi * glo) / (ghi - glo)
+            if x >= first or hi - lo < 1e-7:
+                break
+            for i in range(y.size):
+                ytmp[i] = y[i] + h * x * (Q[i, 0] + x * (Q[i, 1] + x * (Q[i, 2] + x * Q[i, 3])))
+            g(t + x * h, ytmp, p, gm)
+            gx = gm[c]
+            if gx == 0.0:
+                break
+            if gx * glo > 0.0:
+                lo, glo = x, gx
+                if side == -1:
+                    ghi *= 0.5
+                side = -1
+            else:
+                hi, ghi = x, gx
+                if side == 1:
+                    glo *= 0.5
+                side = 1
+        x = hi if hi - lo < 1e-7 else x
+        if x < first:
+            first = x
+    if first > 1.0:
+        return 2.0
+    return first + _CUT_MARGIN
+
+
+def _dopri_core(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period, sw_phases,
+                sw_times, t_eval, y_eval, i_eval, stats, g, n_g, n_err):
     """Integrate ``y`` in place from ``t0`` to ``t1`` (> t0).
 
     Writes the dense-output state at ``t_eval[i_eval:]`` (sorted, inside ``[t0, t1]``) into the
     rows of ``y_eval``. ``h`` is the proposed first step (``<= 0``: choose it). Updates
-    ``stats = [nfev, naccepted, nrejected, status]`` and returns ``(next_h, i_eval)``.
+    ``stats = [nfev, naccepted, nrejected, status, max_steps(, event cuts)]`` and returns
+    ``(next_h, i_eval)``. ``g`` with ``n_g > 0`` switching functions: a rejected step across
+    which one of them changes sign is retried up to just past its root (:func:`_event_cut`).
+    ``n_err`` > 0: only the first ``n_err`` components enter the error norm.
     """
     n_all = y.size
     n = n_all if mode == 0 else n_all // 2
@@ -204,6 +292,10 @@ def _dopri_kernel(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period
     err = np.empty(n_all)
     Q = np.empty((n_all, 4))
     eps = 2.220446049250313e-16
+    ne = n_all if (n_err <= 0 or n_err > n_all) else n_err
+    g0 = np.empty(max(n_g, 1))
+    g1 = np.empty(max(n_g, 1))
+    gm = np.empty(max(n_g, 1))
 
     t = t0
     seg_lo = -np.inf
@@ -258,6 +350,7 @@ def _dopri_kernel(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period
         min_step = 10.0 * eps * max(abs(t), 1e-300)
         h = min(max(h, min_step), max_step)
         rejected = False
+        cuts = 0
         while True:
             h_natural = h
             landing = t + h >= t_stop
@@ -290,12 +383,12 @@ def _dopri_kernel(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period
                                       + B6 * k6[i])
             stats[0] += _eval(f, jac, mode, te, ynew, p, k7, xa, xb, da, db, J)
             ss = 0.0
-            for i in range(n_all):
+            for i in range(ne):
                 sc = atol + max(abs(y[i]), abs(ynew[i])) * rtol
                 ei = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i]
                           + E7 * k7[i]) / sc
                 ss += ei * ei
-            en = np.sqrt(ss / n_all)
+            en = np.sqrt(ss / ne)
             if not np.isfinite(en):
                 if h <= min_step:
                     stats[3] = 3
@@ -318,6 +411,15 @@ def _dopri_kernel(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period
             if h <= min_step:
                 stats[3] = 2
                 return h, i_eval
+            if n_g > 0 and cuts < _MAX_CUTS:
+                theta = _event_cut(g, n_g, t, h, y, ynew, p, k1, k3, k4, k5, k6, k7, Q, ytmp,
+                                   g0, g1, gm)
+                if theta < _CUT_MAX:
+                    h = max(theta * h, min_step)
+                    cuts += 1
+                    if stats.size > 5:
+                        stats[5] += 1
+                    continue
             h = max(h * max(_MIN_FACTOR, _SAFETY * en ** _ERR_EXP), min_step)
             rejected = True
             stats[2] += 1
@@ -325,10 +427,7 @@ def _dopri_kernel(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period
         # accepted step [t, t + h]; dense output on it
         t_new = t_stop if landing else t + h
         if i_eval < n_eval and t_eval[i_eval] <= t_new:
-            for i in range(n_all):
-                for k in range(4):
-                    Q[i, k] = (k1[i] * _P[0, k] + k3[i] * _P[2, k] + k4[i] * _P[3, k]
-                               + k5[i] * _P[4, k] + k6[i] * _P[5, k] + k7[i] * _P[6, k])
+            _dense_coefficients(k1, k3, k4, k5, k6, k7, Q)
             while i_eval < n_eval and t_eval[i_eval] <= t_new:
                 if t_eval[i_eval] == t_new:
                     for i in range(n_all):
@@ -358,13 +457,23 @@ def _dopri_kernel(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period
     return h, i_eval
 
 
-_KERNEL_SIGNATURE = types.Tuple((types.float64, types.int64))(
+_KERNEL_ARGS = (
     RHS_TYPE, JAC_TYPE, types.int64, types.float64, types.float64, types.float64[::1],
     types.float64[::1], types.float64, types.float64, types.float64, types.float64, types.float64,
     types.float64[::1], types.float64[::1], types.float64[::1], types.float64[:, ::1], types.int64,
     types.int64[::1])
-#: compiled kernel (signature fixed so that it is cached on disk for every right-hand side)
-dopri_kernel = numba.njit(_KERNEL_SIGNATURE, cache=True, error_model="numpy")(_dopri_kernel)
+_CORE_SIGNATURE = types.Tuple((types.float64, types.int64))(
+    *_KERNEL_ARGS, RHS_TYPE, types.int64, types.int64)
+#: kernel with switching functions ``g`` (``n_g`` of them) and ``n_err`` error components
+dopri_core = numba.njit(_CORE_SIGNATURE, cache=True, error_model="numpy")(_dopri_core)
+
+
+def dopri_kernel(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period, sw_phases,
+                 sw_times, t_eval, y_eval, i_eval, stats):
+    """:data:`dopri_core` from Python without switching functions, every component in the
+    error norm (the former kernel's call)."""
+    return dopri_core(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period, sw_phases,
+                      sw_times, t_eval, y_eval, i_eval, stats, no_events, 0, 0)
 
 
 # --------------------------------------------------------------------------------------------
@@ -388,6 +497,8 @@ class Solution:
     message: str
     backend: str
     wall_time_s: float = field(default=0.0)
+    #: rejected steps retried up to a located kink (``events``; counted apart from ``nrejected``)
+    ncuts: int = 0
 
     @property
     def success(self) -> bool:
@@ -421,7 +532,7 @@ def _prepare_switches(switch_period, switch_phases, switch_times):
 
 def integrate(f, y0, t_span, p=None, *, t_eval=None, rtol=1e-6, atol=1e-9, jac=None,
               switch_period=0.0, switch_phases=(), switch_times=(), backend="numba",
-              first_step=None, max_step=np.inf, max_steps=50_000_000):
+              first_step=None, max_step=np.inf, max_steps=50_000_000, events=None, n_events=0):
     """Integrate ``y' = f(t, y; p)`` with Dormand–Prince 5(4) and exact stops at switching instants.
 
     Parameters
@@ -436,6 +547,10 @@ def integrate(f, y0, t_span, p=None, *, t_eval=None, rtol=1e-6, atol=1e-9, jac=N
     jac : optional Jacobian (unused by the explicit method, accepted for a uniform call).
     switch_period, switch_phases : instants (n + φ_k)·T where the vector field may jump in time.
     switch_times : extra absolute switching instants.
+    events : optional numba function ``g(t, y, p, out)`` (:data:`RHS_SIGNATURE`) writing
+        ``n_events`` switching functions whose zeros are kinks of the vector field in the state
+        (e.g. a backlash boundary). A rejected step across which one changes sign is retried up
+        to just past its root; accuracy stays with the error test (numba backend only).
     backend : ``"numba"`` (compiled kernel) or ``"scipy"`` (:func:`scipy.integrate.solve_ivp`,
         ``method="RK45"``, restarted on every smooth piece between switching instants).
 
@@ -460,13 +575,14 @@ def integrate(f, y0, t_span, p=None, *, t_eval=None, rtol=1e-6, atol=1e-9, jac=N
     if backend == "numba":
         fc, jc = _as_rhs(f), _as_jac(jac)
         y_eval = np.zeros((te.size, y.size))
-        stats = np.array([0, 0, 0, 0, int(max_steps)], dtype=np.int64)
+        stats = np.array([0, 0, 0, 0, int(max_steps), 0], dtype=np.int64)
         h0 = -1.0 if first_step is None else float(first_step)
-        dopri_kernel(fc, jc, 0, t0, t1, y, p, float(rtol), float(atol), h0, float(max_step),
-                     sw_period, sw_phases, sw_times, te, y_eval, 0, stats)
+        ev, n_ev = _as_events(events, n_events)
+        dopri_core(fc, jc, 0, t0, t1, y, p, float(rtol), float(atol), h0, float(max_step),
+                   sw_period, sw_phases, sw_times, te, y_eval, 0, stats, ev, n_ev, 0)
         status = int(stats[3])
         return Solution(te, y_eval, y, int(stats[0]), int(stats[1]), int(stats[2]), status,
-                        _MESSAGES[status], "numba", time.perf_counter() - start)
+                        _MESSAGES[status], "numba", time.perf_counter() - start, int(stats[5]))
     if backend == "scipy":
         return _integrate_scipy(f, y, t0, t1, p, te, rtol, atol, sw_period, sw_phases, sw_times,
                                 max_step, start)

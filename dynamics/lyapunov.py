@@ -21,15 +21,18 @@ import numpy as np
 from numba import types
 
 from .integrator import (JAC_TYPE, MODE_PAIR, MODE_PLAIN, MODE_VARIATIONAL, RHS_TYPE, _MESSAGES,
-                         _as_jac, _as_rhs, _prepare_switches, dopri_kernel)
+                         _as_events, _as_jac, _as_rhs, _prepare_switches, dopri_core)
 
 __all__ = ["largest_lyapunov", "LyapunovResult", "periodic_run", "PeriodicRun"]
 
 
-def _periodic_kernel(f, jac, fa, fused, mode, x, v0, p, t0, period, n_periods, n_plain, n_skip, rtol, atol,
-                     max_step, sw_period, sw_phases, sw_times, n_dense, d0, strobe_out, dense_out,
-                     stats):
+def _periodic_kernel(f, jac, fa, fused, mode, x, v0, p, t0, period, n_periods, n_plain, n_skip,
+                     rtol, atol, max_step, sw_period, sw_phases, sw_times, n_dense, d0, strobe_out,
+                     dense_out, stats, g, n_g, tangent_error):
     n = x.size
+    # variational: the tangent is the derivative of the state's own steps (internal
+    # differentiation, Bock 1981) unless tangent_error puts it into the error norm too
+    n_err_aug = n if (mode == 1 and not tangent_error) else 0
     y_plain = x.copy()
     y_aug = np.empty(2 * n)
     dense_aug = np.empty((max(n_dense, 1), 2 * n))
@@ -61,11 +64,13 @@ def _periodic_kernel(f, jac, fa, fused, mode, x, v0, p, t0, period, n_periods, n
         tev = t_dense[:nd] if nd > 0 else empty_t
         if augmented:
             if fused:  # fa(t, [y, v]) = [f, J v] in one call: a plain ODE of twice the size
-                h, _ = dopri_kernel(fa, jac, 0, ta, tb, y_aug, p, rtol, atol, h, max_step,
-                                    sw_period, sw_phases, sw_times, tev, dense_aug, 0, stats)
+                h, _ = dopri_core(fa, jac, 0, ta, tb, y_aug, p, rtol, atol, h, max_step,
+                                  sw_period, sw_phases, sw_times, tev, dense_aug, 0, stats, g, n_g,
+                                  n_err_aug)
             else:
-                h, _ = dopri_kernel(f, jac, mode, ta, tb, y_aug, p, rtol, atol, h, max_step,
-                                    sw_period, sw_phases, sw_times, tev, dense_aug, 0, stats)
+                h, _ = dopri_core(f, jac, mode, ta, tb, y_aug, p, rtol, atol, h, max_step,
+                                  sw_period, sw_phases, sw_times, tev, dense_aug, 0, stats, g, n_g,
+                                  n_err_aug)
             for i in range(n):
                 y_plain[i] = y_aug[i]
             for j in range(nd):
@@ -89,8 +94,8 @@ def _periodic_kernel(f, jac, fa, fused, mode, x, v0, p, t0, period, n_periods, n
                 if record:
                     logsum += np.log(s / d0)
         else:
-            h, _ = dopri_kernel(f, jac, 0, ta, tb, y_plain, p, rtol, atol, h, max_step, sw_period,
-                                sw_phases, sw_times, tev, dense_plain, 0, stats)
+            h, _ = dopri_core(f, jac, 0, ta, tb, y_plain, p, rtol, atol, h, max_step, sw_period,
+                              sw_phases, sw_times, tev, dense_plain, 0, stats, g, n_g, 0)
             for j in range(nd):
                 for i in range(n):
                     dense_out[(k - n_skip) * n_dense + j, i] = dense_plain[j, i]
@@ -108,7 +113,8 @@ _PERIODIC_SIGNATURE = types.float64(
     RHS_TYPE, JAC_TYPE, RHS_TYPE, types.boolean, types.int64, types.float64[::1], types.float64[::1], types.float64[::1],
     types.float64, types.float64, types.int64, types.int64, types.int64, types.float64,
     types.float64, types.float64, types.float64, types.float64[::1], types.float64[::1],
-    types.int64, types.float64, types.float64[:, ::1], types.float64[:, ::1], types.int64[::1])
+    types.int64, types.float64, types.float64[:, ::1], types.float64[:, ::1], types.int64[::1],
+    RHS_TYPE, types.int64, types.boolean)
 #: compiled period loop (cached on disk for every right-hand side)
 periodic_kernel = numba.njit(_PERIODIC_SIGNATURE, cache=True)(_periodic_kernel)
 
@@ -134,12 +140,15 @@ class PeriodicRun:
     nrejected: int
     status: int
     message: str
+    #: rejected steps retried up to a located kink (``events``)
+    ncuts: int = 0
 
 
 def periodic_run(f, y0, p, period, n_periods, *, n_skip=0, t0=0.0, lyapunov=None, n_plain=None,
                  jac=None, d0=1e-8, n_dense=0, rtol=1e-6, atol=1e-9, max_step=np.inf,
                  switch_period=0.0, switch_phases=(), switch_times=(), max_steps=50_000_000,
-                 tangent=None, variational_rhs=None):
+                 tangent=None, variational_rhs=None, events=None, n_events=0,
+                 tangent_error=True):
     """Integrate ``n_periods`` intervals of length ``period``; record after the first ``n_skip``.
 
     Parameters
@@ -155,6 +164,11 @@ def periodic_run(f, y0, p, period, n_periods, *, n_skip=0, t0=0.0, lyapunov=None
         numba function of :data:`RHS_SIGNATURE` on the doubled state); when given, the
         variational method calls it instead of ``f`` and ``jac`` separately (same equations,
         one pass).
+    events, n_events : switching functions of the state's kinks (see
+        :func:`~planetherm.dynamics.integrator.integrate`); they only steer the step size.
+    tangent_error : variational method: the tangent vector enters the error norm (True) or the
+        steps are chosen by the state alone and the tangent follows them (False: internal
+        numerical differentiation, Bock 1981).
     """
     fc, jc = _as_rhs(f), _as_jac(jac)
     fused = variational_rhs is not None
@@ -175,10 +189,12 @@ def periodic_run(f, y0, p, period, n_periods, *, n_skip=0, t0=0.0, lyapunov=None
     sw_p, sw_ph, sw_t = _prepare_switches(switch_period, switch_phases, switch_times)
     strobe = np.zeros((n_rec, n))
     dense = np.zeros((n_rec * int(n_dense), n))
-    stats = np.array([0, 0, 0, 0, int(max_steps)], dtype=np.int64)
-    logsum = periodic_kernel(fc, jc, fa, fused, mode, x, v0, p, float(t0), float(period), int(n_periods),
-                             n_plain, int(n_skip), float(rtol), float(atol), float(max_step), sw_p,
-                             sw_ph, sw_t, int(n_dense), float(d0), strobe, dense, stats)
+    stats = np.array([0, 0, 0, 0, int(max_steps), 0], dtype=np.int64)
+    ev, n_ev = _as_events(events, n_events)
+    logsum = periodic_kernel(fc, jc, fa, fused, mode, x, v0, p, float(t0), float(period),
+                             int(n_periods), n_plain, int(n_skip), float(rtol), float(atol),
+                             float(max_step), sw_p, sw_ph, sw_t, int(n_dense), float(d0), strobe,
+                             dense, stats, ev, n_ev, bool(tangent_error))
     n_avg = int(n_periods) - max(int(n_skip), n_plain)
     lle = logsum / (n_avg * period) if (mode != MODE_PLAIN and n_avg > 0) else np.nan
     k = np.arange(int(n_skip), int(n_periods))
@@ -187,7 +203,8 @@ def periodic_run(f, y0, p, period, n_periods, *, n_skip=0, t0=0.0, lyapunov=None
                     / max(int(n_dense), 1)).ravel() if n_dense else np.zeros(0)
     status = int(stats[3])
     return PeriodicRun(strobe, t_strobe, dense, t_dense, float(lle), lyapunov or "none", x,
-                       int(stats[0]), int(stats[1]), int(stats[2]), status, _MESSAGES[status])
+                       int(stats[0]), int(stats[1]), int(stats[2]), status, _MESSAGES[status],
+                       int(stats[5]))
 
 
 @dataclass

@@ -51,6 +51,7 @@ __all__ = [
     "planetary_rhs",
     "planetary_jacobian",
     "planetary_tangent",
+    "planetary_switching",
     "switch_phases",
     "friction_arms",
     "static_state",
@@ -503,6 +504,35 @@ def planetary_tangent(t, ya, p, out):
     for i in range(n):
         out[n + 2 + i] -= ac
         out[ns + n + 2 + i] -= vac
+
+
+@numba.njit(RHS_SIGNATURE, cache=True, fastmath=True, error_model="numpy")
+def planetary_switching(t, y, p, out):
+    """Switching functions of the backlash kinks, 4N of them: per planet i
+    ``out[4i:4i+4] = (δ̄_si − b̄_si, δ̄_si + b̄_si, δ̄_ri − b̄_ri, δ̄_ri + b̄_ri)``.
+
+    The dead zone f(δ; b) (model.md §9) and the friction load μκ|f| change slope where one of
+    them crosses zero; only the first 2N + 2 entries of ``y`` (the state) are read."""
+    n = int(p[0])
+    om = p[1]
+    s_off, s_m, s_kind, s_foff, s_nf = int(p[9]), int(p[10]), int(p[11]), int(p[12]), int(p[13])
+    s_toff, s_nt, s_pl, s_nb = int(p[14]), int(p[15]), int(p[16]), int(p[17])
+    r_off, r_m, r_kind, r_foff, r_nf = int(p[19]), int(p[20]), int(p[21]), int(p[22]), int(p[23])
+    r_toff, r_nt, r_pl, r_nb = int(p[24]), int(p[25]), int(p[26]), int(p[27])
+    cyc = om * t * 0.15915494309189535
+    for i in range(n):
+        x = cyc - p[s_pl + 2 * i + 1]
+        e = _wave(p, s_off, s_m, s_nb, s_kind, s_foff, s_nf, s_toff, s_nt, om, x - np.floor(x))[4]
+        d = y[0] - y[1 + i] - e
+        bb = p[s_pl + 2 * i]
+        out[4 * i] = d - bb
+        out[4 * i + 1] = d + bb
+        x = cyc - p[r_pl + 2 * i + 1]
+        e = _wave(p, r_off, r_m, r_nb, r_kind, r_foff, r_nf, r_toff, r_nt, om, x - np.floor(x))[4]
+        d = y[1 + i] - e
+        bb = p[r_pl + 2 * i]
+        out[4 * i + 2] = d - bb
+        out[4 * i + 3] = d + bb
 
 
 @numba.njit(cache=True)

@@ -12,7 +12,8 @@ import numpy as np
 from .analysis import classify_motion, impact_state, spectrum
 from .lyapunov import periodic_run
 from .model import (mesh_quantities, pack_parameters, planetary_jacobian, planetary_rhs,
-                    planetary_tangent, state_labels, static_state, switch_phases)
+                    planetary_switching, planetary_tangent, state_labels, static_state,
+                    switch_phases)
 from .parameters import PlanetaryParameters
 
 __all__ = ["ForcedSystem", "planetary_system", "steady_response", "SteadyResponse"]
@@ -35,15 +36,22 @@ class ForcedSystem:
     #: optional fused ``[f, J v]`` right-hand side of the doubled state (see
     #: :func:`~planetherm.dynamics.lyapunov.periodic_run`); used by the variational LLE
     variational_rhs: object = None
+    #: optional switching functions ``g(t, y, p, out)`` of the kinks of the vector field in the
+    #: state, ``n_events`` of them (see :func:`~planetherm.dynamics.integrator.integrate`): they
+    #: only steer the step size
+    events: object = None
+    n_events: int = 0
 
 
 def planetary_system(params: PlanetaryParameters) -> ForcedSystem:
     """The dimensionless planetary model of :mod:`planetherm.dynamics.model` as a forced system
-    (period = mesh period 2π/Ω, initial state = static equilibrium)."""
+    (period = mesh period 2π/Ω, initial state = static equilibrium; the backlash boundaries
+    as switching functions, 4 per planet)."""
     p = pack_parameters(params)
     return ForcedSystem(planetary_rhs, planetary_jacobian, p, params.mesh_period,
                         switch_phases(params), static_state(params, p),
-                        state_labels(params.n_planets), params, planetary_tangent)
+                        state_labels(params.n_planets), params, planetary_tangent,
+                        planetary_switching, 4 * params.n_planets)
 
 
 @dataclass
@@ -86,7 +94,8 @@ def steady_response(system: ForcedSystem, *, n_transient=500, n_record=200, y0=N
                        variational_rhs=(system.variational_rhs if lyapunov == "variational"
                                         else None),
                        rtol=rtol, atol=atol, switch_period=system.period,
-                       switch_phases=system.switch_phases)
+                       switch_phases=system.switch_phases, events=system.events,
+                       n_events=system.n_events)
     lle_pp = run.lle * system.period
     motion = classify_motion(run.strobe, None if lyapunov is None else run.lle, n_max=n_max,
                              tol=tol, period=system.period)
