@@ -209,12 +209,14 @@ def pack_parameters(params: PlanetaryParameters) -> np.ndarray:
         head[base + 6], head[base + 7] = offset, len(mesh.transmission_error_cos_m)
         data.append(np.asarray(te, float))
         offset += len(te)
-        pl = np.empty(2 * n)
-        pl[0::2] = mesh.backlash_per_planet(n) / bc
-        pl[1::2] = np.asarray(phases[j])
+        pl = np.empty(4 * n)  # per planet: b̄, γ, cos 2πγ, sin 2πγ
+        pl[0::4] = mesh.backlash_per_planet(n) / bc
+        pl[1::4] = np.asarray(phases[j])
+        pl[2::4] = np.cos(TWO_PI * pl[1::4])
+        pl[3::4] = np.sin(TWO_PI * pl[1::4])
         head[base + 8] = offset
         data.append(pl)
-        offset += 2 * n
+        offset += 4 * n
     return np.ascontiguousarray(np.concatenate([head] + data))
 
 
@@ -245,8 +247,9 @@ def state_labels(n_planets):
 # compiled right-hand side and Jacobian
 # --------------------------------------------------------------------------------------------
 @numba.njit(cache=True, inline="always", fastmath=True, error_model="numpy")
-def _wave(p, off, m, nb, kind, foff, nf, toff, nt, om, phi):
-    """Phase-dependent data of one mesh at phase φ: (κ, A1, A2, C, e, e')."""
+def _wave(p, off, m, nb, kind, foff, nf, toff, nt, om, phi, c1, s1):
+    """Phase-dependent data of one mesh at phase φ, c1 = cos 2πφ, s1 = sin 2πφ:
+    (κ, A1, A2, C, e, e')."""
     ib = int(phi * nb)
     if ib >= nb:  # φ rounded up to 1.0
         ib = nb - 1
@@ -261,8 +264,6 @@ def _wave(p, off, m, nb, kind, foff, nf, toff, nt, om, phi):
     e = 0.0
     ed = 0.0
     if kind == 0 or nt > 0:
-        c1 = np.cos(6.283185307179586 * phi)
-        s1 = np.sin(6.283185307179586 * phi)
         if kind == 0:
             kap = p[foff]
             ch, sh = c1, s1
@@ -295,12 +296,14 @@ def _mesh_state(p, j, i, t, y, n):
     base = 8 + j * 10
     om = p[1]
     poff = int(p[base + 8])
-    bb = p[poff + 2 * i]
-    x = om * t * 0.15915494309189535 - p[poff + 2 * i + 1]
+    bb = p[poff + 4 * i]
+    x = om * t * 0.15915494309189535 - p[poff + 4 * i + 1]
     phi = x - np.floor(x)
+    c0, s0, cg, sg = np.cos(om * t), np.sin(om * t), p[poff + 4 * i + 2], p[poff + 4 * i + 3]
     kap, a1, a2, cc, e, ed = _wave(p, int(p[base + 1]), int(p[base + 2]), int(p[base + 9]),
                                    int(p[base + 3]), int(p[base + 4]), int(p[base + 5]),
-                                   int(p[base + 6]), int(p[base + 7]), om, phi)
+                                   int(p[base + 6]), int(p[base + 7]), om, phi,
+                                   c0 * cg + s0 * sg, s0 * cg - c0 * sg)
     if j == 0:
         d = y[0] - y[1 + i] - e
         dd = y[n + 1] - y[n + 2 + i] - ed
@@ -329,26 +332,33 @@ def planetary_rhs(t, y, p, dydt):
     r_off, r_m, r_kind, r_foff, r_nf = int(p[19]), int(p[20]), int(p[21]), int(p[22]), int(p[23])
     r_toff, r_nt, r_pl, r_nb = int(p[24]), int(p[25]), int(p[26]), int(p[27])
     cyc = om * t * 0.15915494309189535
+    # one cos/sin pair per call: each mesh's angle 2π(cyc − γ) by the addition theorem
+    c0 = np.cos(om * t)
+    s0 = np.sin(om * t)
     z = y[0]
     zd = y[n + 1]
     for i in range(n):
         wi = y[1 + i]
         wid = y[n + 2 + i]
         # sun–planet mesh
-        x = cyc - p[s_pl + 2 * i + 1]
-        kap, a1, a2, cc, e, ed = _wave(p, s_off, s_m, s_nb, s_kind, s_foff, s_nf, s_toff, s_nt,
-                                       om, x - np.floor(x))
-        fd, g = _dead_zone(z - wi - e, p[s_pl + 2 * i])
+        x = cyc - p[s_pl + 4 * i + 1]
+        cg, sg = p[s_pl + 4 * i + 2], p[s_pl + 4 * i + 3]
+        kap, a1, a2, cc, e, ed = _wave(p, s_off, s_m, s_nb, s_kind, s_foff, s_nf, s_toff, s_nt, om,
+                                       x - np.floor(x),
+                                       c0 * cg + s0 * sg, s0 * cg - c0 * sg)
+        fd, g = _dead_zone(z - wi - e, p[s_pl + 4 * i])
         F = kap * fd + cs * (zd - wid - ed)
         nf = mu * kap * abs(fd)
         qs -= F + nf * a1
         qp = F + nf * a2
         qc += F + nf * cc
         # planet–ring mesh
-        x = cyc - p[r_pl + 2 * i + 1]
-        kap, a1, a2, cc, e, ed = _wave(p, r_off, r_m, r_nb, r_kind, r_foff, r_nf, r_toff, r_nt,
-                                       om, x - np.floor(x))
-        fd, g = _dead_zone(wi - e, p[r_pl + 2 * i])
+        x = cyc - p[r_pl + 4 * i + 1]
+        cg, sg = p[r_pl + 4 * i + 2], p[r_pl + 4 * i + 3]
+        kap, a1, a2, cc, e, ed = _wave(p, r_off, r_m, r_nb, r_kind, r_foff, r_nf, r_toff, r_nt, om,
+                                       x - np.floor(x),
+                                       c0 * cg + s0 * sg, s0 * cg - c0 * sg)
+        fd, g = _dead_zone(wi - e, p[r_pl + 4 * i])
         F = kap * fd + cr * (wid - ed)
         nf = mu * kap * abs(fd)
         qp -= F + nf * a1
@@ -379,6 +389,9 @@ def planetary_jacobian(t, y, p, J):
     r_off, r_m, r_kind, r_foff, r_nf = int(p[19]), int(p[20]), int(p[21]), int(p[22]), int(p[23])
     r_toff, r_nt, r_pl, r_nb = int(p[24]), int(p[25]), int(p[26]), int(p[27])
     cyc = om * t * 0.15915494309189535
+    # one cos/sin pair per call: each mesh's angle 2π(cyc − γ) by the addition theorem
+    c0 = np.cos(om * t)
+    s0 = np.sin(om * t)
     for a in range(2 * m):
         for b in range(2 * m):
             J[a, b] = 0.0
@@ -388,10 +401,12 @@ def planetary_jacobian(t, y, p, J):
     qcz = 0.0
     for i in range(n):
         wi = y[1 + i]
-        x = cyc - p[s_pl + 2 * i + 1]
-        kap, a1, a2, cc, e, ed = _wave(p, s_off, s_m, s_nb, s_kind, s_foff, s_nf, s_toff, s_nt,
-                                       om, x - np.floor(x))
-        fd, g = _dead_zone(y[0] - wi - e, p[s_pl + 2 * i])
+        x = cyc - p[s_pl + 4 * i + 1]
+        cg, sg = p[s_pl + 4 * i + 2], p[s_pl + 4 * i + 3]
+        kap, a1, a2, cc, e, ed = _wave(p, s_off, s_m, s_nb, s_kind, s_foff, s_nf, s_toff, s_nt, om,
+                                       x - np.floor(x),
+                                       c0 * cg + s0 * sg, s0 * cg - c0 * sg)
+        fd, g = _dead_zone(y[0] - wi - e, p[s_pl + 4 * i])
         sg = 1.0 if fd > 0.0 else (-1.0 if fd < 0.0 else 0.0)
         kel = kap * g
         kf = mu * kap * sg * g
@@ -408,10 +423,12 @@ def planetary_jacobian(t, y, p, J):
         qcz += dc
         qcw = -dc
         qcwd = -cs
-        x = cyc - p[r_pl + 2 * i + 1]
-        kap, a1, a2, cc, e, ed = _wave(p, r_off, r_m, r_nb, r_kind, r_foff, r_nf, r_toff, r_nt,
-                                       om, x - np.floor(x))
-        fd, g = _dead_zone(wi - e, p[r_pl + 2 * i])
+        x = cyc - p[r_pl + 4 * i + 1]
+        cg, sg = p[r_pl + 4 * i + 2], p[r_pl + 4 * i + 3]
+        kap, a1, a2, cc, e, ed = _wave(p, r_off, r_m, r_nb, r_kind, r_foff, r_nf, r_toff, r_nt, om,
+                                       x - np.floor(x),
+                                       c0 * cg + s0 * sg, s0 * cg - c0 * sg)
+        fd, g = _dead_zone(wi - e, p[r_pl + 4 * i])
         sg = 1.0 if fd > 0.0 else (-1.0 if fd < 0.0 else 0.0)
         kel = kap * g
         kf = mu * kap * sg * g
@@ -453,6 +470,9 @@ def planetary_tangent(t, ya, p, out):
     r_off, r_m, r_kind, r_foff, r_nf = int(p[19]), int(p[20]), int(p[21]), int(p[22]), int(p[23])
     r_toff, r_nt, r_pl, r_nb = int(p[24]), int(p[25]), int(p[26]), int(p[27])
     cyc = om * t * 0.15915494309189535
+    # one cos/sin pair per call: each mesh's angle 2π(cyc − γ) by the addition theorem
+    c0 = np.cos(om * t)
+    s0 = np.sin(om * t)
     z = ya[0]
     zd = ya[n + 1]
     vz = ya[ns]
@@ -463,10 +483,12 @@ def planetary_tangent(t, ya, p, out):
         vw = ya[ns + 1 + i]
         vwd = ya[ns + n + 2 + i]
         # sun–planet mesh
-        x = cyc - p[s_pl + 2 * i + 1]
-        kap, a1, a2, cc, e, ed = _wave(p, s_off, s_m, s_nb, s_kind, s_foff, s_nf, s_toff, s_nt,
-                                       om, x - np.floor(x))
-        fd, g = _dead_zone(z - wi - e, p[s_pl + 2 * i])
+        x = cyc - p[s_pl + 4 * i + 1]
+        cg, sg = p[s_pl + 4 * i + 2], p[s_pl + 4 * i + 3]
+        kap, a1, a2, cc, e, ed = _wave(p, s_off, s_m, s_nb, s_kind, s_foff, s_nf, s_toff, s_nt, om,
+                                       x - np.floor(x),
+                                       c0 * cg + s0 * sg, s0 * cg - c0 * sg)
+        fd, g = _dead_zone(z - wi - e, p[s_pl + 4 * i])
         F = kap * fd + cs * (zd - wid - ed)
         nf = mu * kap * abs(fd)
         sg = 1.0 if fd > 0.0 else (-1.0 if fd < 0.0 else 0.0)
@@ -479,10 +501,12 @@ def planetary_tangent(t, ya, p, out):
         vqp = dF + dn * a2
         vqc += dF + dn * cc
         # planet–ring mesh
-        x = cyc - p[r_pl + 2 * i + 1]
-        kap, a1, a2, cc, e, ed = _wave(p, r_off, r_m, r_nb, r_kind, r_foff, r_nf, r_toff, r_nt,
-                                       om, x - np.floor(x))
-        fd, g = _dead_zone(wi - e, p[r_pl + 2 * i])
+        x = cyc - p[r_pl + 4 * i + 1]
+        cg, sg = p[r_pl + 4 * i + 2], p[r_pl + 4 * i + 3]
+        kap, a1, a2, cc, e, ed = _wave(p, r_off, r_m, r_nb, r_kind, r_foff, r_nf, r_toff, r_nt, om,
+                                       x - np.floor(x),
+                                       c0 * cg + s0 * sg, s0 * cg - c0 * sg)
+        fd, g = _dead_zone(wi - e, p[r_pl + 4 * i])
         F = kap * fd + cr * (wid - ed)
         nf = mu * kap * abs(fd)
         sg = 1.0 if fd > 0.0 else (-1.0 if fd < 0.0 else 0.0)
@@ -520,17 +544,26 @@ def planetary_switching(t, y, p, out):
     r_off, r_m, r_kind, r_foff, r_nf = int(p[19]), int(p[20]), int(p[21]), int(p[22]), int(p[23])
     r_toff, r_nt, r_pl, r_nb = int(p[24]), int(p[25]), int(p[26]), int(p[27])
     cyc = om * t * 0.15915494309189535
+    # one cos/sin pair per call: each mesh's angle 2π(cyc − γ) by the addition theorem
+    c0 = np.cos(om * t)
+    s0 = np.sin(om * t)
     for i in range(n):
-        x = cyc - p[s_pl + 2 * i + 1]
-        e = _wave(p, s_off, s_m, s_nb, s_kind, s_foff, s_nf, s_toff, s_nt, om, x - np.floor(x))[4]
+        x = cyc - p[s_pl + 4 * i + 1]
+        cg, sg = p[s_pl + 4 * i + 2], p[s_pl + 4 * i + 3]
+        e = _wave(p, s_off, s_m, s_nb, s_kind, s_foff, s_nf, s_toff, s_nt, om,
+                                       x - np.floor(x),
+                  c0 * cg + s0 * sg, s0 * cg - c0 * sg)[4]
         d = y[0] - y[1 + i] - e
-        bb = p[s_pl + 2 * i]
+        bb = p[s_pl + 4 * i]
         out[4 * i] = d - bb
         out[4 * i + 1] = d + bb
-        x = cyc - p[r_pl + 2 * i + 1]
-        e = _wave(p, r_off, r_m, r_nb, r_kind, r_foff, r_nf, r_toff, r_nt, om, x - np.floor(x))[4]
+        x = cyc - p[r_pl + 4 * i + 1]
+        cg, sg = p[r_pl + 4 * i + 2], p[r_pl + 4 * i + 3]
+        e = _wave(p, r_off, r_m, r_nb, r_kind, r_foff, r_nf, r_toff, r_nt, om,
+                                       x - np.floor(x),
+                  c0 * cg + s0 * sg, s0 * cg - c0 * sg)[4]
         d = y[1 + i] - e
-        bb = p[r_pl + 2 * i]
+        bb = p[r_pl + 4 * i]
         out[4 * i + 2] = d - bb
         out[4 * i + 3] = d + bb
 

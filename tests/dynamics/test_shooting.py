@@ -16,9 +16,15 @@ from planetherm.errors import InputError
 from dynamics_helpers import rattling_parameters
 
 
-def scipy_monodromy(system, y0, k=1, rel_step=1e-6):
+def scipy_monodromy(system, y0, k=1, rel_step=1e-5):
     """Independent monodromy: central differences of the flow of solve_ivp(DOP853, rtol 1e-12),
-    restarted at every switching instant with the field evaluated strictly inside each piece."""
+    restarted at every switching instant with the field evaluated strictly inside each piece.
+
+    Step 1e-5 (was 1e-6): across the backlash kinks the flow's error is ~1e-11, i.e. 1e-5 in a
+    difference quotient of step 1e-6 (measured on "rattling": a rounding-level change of the
+    right-hand side moved M[0, 4] by 1.7e-5 while the variational monodromy at rtol 1e-10,
+    1e-12 and 1e-13 agreed to 1.4e-8); at 1e-5 the quotient is within 7e-7 of the rtol-1e-13
+    variational one and the O(h²) truncation stays ~1e-10."""
     T = system.period
     ph = np.asarray(system.switch_phases, float)
     sw = np.sort(((np.arange(k)[:, None] + ph[None, :]) * T).ravel())
