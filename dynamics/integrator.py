@@ -109,6 +109,18 @@ def _as_rhs(f):
     return numba.njit(RHS_SIGNATURE)(f)
 
 
+#: ``method`` names of the compiled kernels (codes passed to the period loop)
+METHODS = {"rk45": 0, "dop853": 1}
+
+
+def method_code(method):
+    """Kernel code of ``method`` ("rk45" or "dop853"); anything else → InputError."""
+    if method not in METHODS:
+        from planetherm.errors import InputError
+        raise InputError("method", method, "'rk45' (Dormand–Prince 5(4)) or 'dop853' (8(5,3))")
+    return METHODS[method]
+
+
 def _as_events(events, n_events):
     """(compiled switching function, count) for the kernels; (no_events, 0) without one."""
     if events is None:
@@ -532,7 +544,8 @@ def _prepare_switches(switch_period, switch_phases, switch_times):
 
 def integrate(f, y0, t_span, p=None, *, t_eval=None, rtol=1e-6, atol=1e-9, jac=None,
               switch_period=0.0, switch_phases=(), switch_times=(), backend="numba",
-              first_step=None, max_step=np.inf, max_steps=50_000_000, events=None, n_events=0):
+              first_step=None, max_step=np.inf, max_steps=50_000_000, events=None, n_events=0,
+              method="rk45"):
     """Integrate ``y' = f(t, y; p)`` with Dormand–Prince 5(4) and exact stops at switching instants.
 
     Parameters
@@ -551,6 +564,9 @@ def integrate(f, y0, t_span, p=None, *, t_eval=None, rtol=1e-6, atol=1e-9, jac=N
         ``n_events`` switching functions whose zeros are kinks of the vector field in the state
         (e.g. a backlash boundary). A rejected step across which one changes sign is retried up
         to just past its root; accuracy stays with the error test (numba backend only).
+    method : ``"rk45"`` (Dormand–Prince 5(4), scipy's RK45 step for step) or ``"dop853"``
+        (Dormand–Prince 8(5,3), :mod:`planetherm.dynamics.dop853`; scipy's DOP853 with the
+        scipy backend).
     backend : ``"numba"`` (compiled kernel) or ``"scipy"`` (:func:`scipy.integrate.solve_ivp`,
         ``method="RK45"``, restarted on every smooth piece between switching instants).
 
@@ -578,21 +594,24 @@ def integrate(f, y0, t_span, p=None, *, t_eval=None, rtol=1e-6, atol=1e-9, jac=N
         stats = np.array([0, 0, 0, 0, int(max_steps), 0], dtype=np.int64)
         h0 = -1.0 if first_step is None else float(first_step)
         ev, n_ev = _as_events(events, n_events)
-        dopri_core(fc, jc, 0, t0, t1, y, p, float(rtol), float(atol), h0, float(max_step),
-                   sw_period, sw_phases, sw_times, te, y_eval, 0, stats, ev, n_ev, 0)
+        core = dopri_core
+        if method_code(method) == 1:
+            from .dop853 import dop853_core as core
+        core(fc, jc, 0, t0, t1, y, p, float(rtol), float(atol), h0, float(max_step),
+             sw_period, sw_phases, sw_times, te, y_eval, 0, stats, ev, n_ev, 0)
         status = int(stats[3])
         return Solution(te, y_eval, y, int(stats[0]), int(stats[1]), int(stats[2]), status,
                         _MESSAGES[status], "numba", time.perf_counter() - start, int(stats[5]))
     if backend == "scipy":
         return _integrate_scipy(f, y, t0, t1, p, te, rtol, atol, sw_period, sw_phases, sw_times,
-                                max_step, start)
+                                max_step, start, {0: "RK45", 1: "DOP853"}[method_code(method)])
     from planetherm.errors import InputError
     raise InputError("backend", backend, "'numba' or 'scipy'")
 
 
 def _integrate_scipy(f, y, t0, t1, p, te, rtol, atol, sw_period, sw_phases, sw_times, max_step,
-                     start):
-    """Reference backend: solve_ivp(RK45) on each smooth piece, f evaluated inside the piece."""
+                     start, method="RK45"):
+    """Reference backend: solve_ivp(method) on each smooth piece, f evaluated inside the piece."""
     import time
 
     from scipy.integrate import solve_ivp
@@ -615,7 +634,7 @@ def _integrate_scipy(f, y, t0, t1, p, te, rtol, atol, sw_period, sw_phases, sw_t
         sel = (te >= a) & (te <= b) if a == t0 else (te > a) & (te <= b)
         ts = te[sel]
         seg_t = ts if (ts.size and ts[-1] == b) else np.append(ts, b)
-        res = solve_ivp(fun, (a, b), y, method="RK45", rtol=rtol, atol=atol, t_eval=seg_t,
+        res = solve_ivp(fun, (a, b), y, method=method, rtol=rtol, atol=atol, t_eval=seg_t,
                         max_step=max_step)
         nfev += res.nfev
         nacc += res.t.size

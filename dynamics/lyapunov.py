@@ -21,14 +21,16 @@ import numpy as np
 from numba import types
 
 from .integrator import (JAC_TYPE, MODE_PAIR, MODE_PLAIN, MODE_VARIATIONAL, RHS_TYPE, _MESSAGES,
-                         _as_events, _as_jac, _as_rhs, _prepare_switches, dopri_core)
+                         _as_events, _as_jac, _as_rhs, _prepare_switches, dopri_core,
+                         method_code)
+from .dop853 import dop853_core
 
 __all__ = ["largest_lyapunov", "LyapunovResult", "periodic_run", "PeriodicRun"]
 
 
 def _periodic_kernel(f, jac, fa, fused, mode, x, v0, p, t0, period, n_periods, n_plain, n_skip,
                      rtol, atol, max_step, sw_period, sw_phases, sw_times, n_dense, d0, strobe_out,
-                     dense_out, stats, g, n_g, tangent_error):
+                     dense_out, stats, g, n_g, tangent_error, method):
     n = x.size
     # variational: the tangent is the derivative of the state's own steps (internal
     # differentiation, Bock 1981) unless tangent_error puts it into the error norm too
@@ -64,13 +66,23 @@ def _periodic_kernel(f, jac, fa, fused, mode, x, v0, p, t0, period, n_periods, n
         tev = t_dense[:nd] if nd > 0 else empty_t
         if augmented:
             if fused:  # fa(t, [y, v]) = [f, J v] in one call: a plain ODE of twice the size
-                h, _ = dopri_core(fa, jac, 0, ta, tb, y_aug, p, rtol, atol, h, max_step,
-                                  sw_period, sw_phases, sw_times, tev, dense_aug, 0, stats, g, n_g,
-                                  n_err_aug)
+                if method == 1:
+                    h, _ = dop853_core(fa, jac, 0, ta, tb, y_aug, p, rtol, atol, h, max_step,
+                                       sw_period, sw_phases, sw_times, tev, dense_aug, 0, stats, g,
+                                       n_g, n_err_aug)
+                else:
+                    h, _ = dopri_core(fa, jac, 0, ta, tb, y_aug, p, rtol, atol, h, max_step,
+                                      sw_period, sw_phases, sw_times, tev, dense_aug, 0, stats, g,
+                                      n_g, n_err_aug)
             else:
-                h, _ = dopri_core(f, jac, mode, ta, tb, y_aug, p, rtol, atol, h, max_step,
-                                  sw_period, sw_phases, sw_times, tev, dense_aug, 0, stats, g, n_g,
-                                  n_err_aug)
+                if method == 1:
+                    h, _ = dop853_core(f, jac, mode, ta, tb, y_aug, p, rtol, atol, h, max_step,
+                                       sw_period, sw_phases, sw_times, tev, dense_aug, 0, stats, g,
+                                       n_g, n_err_aug)
+                else:
+                    h, _ = dopri_core(f, jac, mode, ta, tb, y_aug, p, rtol, atol, h, max_step,
+                                      sw_period, sw_phases, sw_times, tev, dense_aug, 0, stats, g,
+                                      n_g, n_err_aug)
             for i in range(n):
                 y_plain[i] = y_aug[i]
             for j in range(nd):
@@ -94,8 +106,14 @@ def _periodic_kernel(f, jac, fa, fused, mode, x, v0, p, t0, period, n_periods, n
                 if record:
                     logsum += np.log(s / d0)
         else:
-            h, _ = dopri_core(f, jac, 0, ta, tb, y_plain, p, rtol, atol, h, max_step, sw_period,
-                              sw_phases, sw_times, tev, dense_plain, 0, stats, g, n_g, 0)
+            if method == 1:
+                h, _ = dop853_core(f, jac, 0, ta, tb, y_plain, p, rtol, atol, h, max_step,
+                                   sw_period, sw_phases, sw_times, tev, dense_plain, 0, stats, g,
+                                   n_g, 0)
+            else:
+                h, _ = dopri_core(f, jac, 0, ta, tb, y_plain, p, rtol, atol, h, max_step,
+                                  sw_period, sw_phases, sw_times, tev, dense_plain, 0, stats, g,
+                                  n_g, 0)
             for j in range(nd):
                 for i in range(n):
                     dense_out[(k - n_skip) * n_dense + j, i] = dense_plain[j, i]
@@ -114,7 +132,7 @@ _PERIODIC_SIGNATURE = types.float64(
     types.float64, types.float64, types.int64, types.int64, types.int64, types.float64,
     types.float64, types.float64, types.float64, types.float64[::1], types.float64[::1],
     types.int64, types.float64, types.float64[:, ::1], types.float64[:, ::1], types.int64[::1],
-    RHS_TYPE, types.int64, types.boolean)
+    RHS_TYPE, types.int64, types.boolean, types.int64)
 #: compiled period loop (cached on disk for every right-hand side)
 periodic_kernel = numba.njit(_PERIODIC_SIGNATURE, cache=True)(_periodic_kernel)
 
@@ -148,7 +166,7 @@ def periodic_run(f, y0, p, period, n_periods, *, n_skip=0, t0=0.0, lyapunov=None
                  jac=None, d0=1e-8, n_dense=0, rtol=1e-6, atol=1e-9, max_step=np.inf,
                  switch_period=0.0, switch_phases=(), switch_times=(), max_steps=50_000_000,
                  tangent=None, variational_rhs=None, events=None, n_events=0,
-                 tangent_error=True):
+                 tangent_error=True, method="rk45"):
     """Integrate ``n_periods`` intervals of length ``period``; record after the first ``n_skip``.
 
     Parameters
@@ -169,6 +187,7 @@ def periodic_run(f, y0, p, period, n_periods, *, n_skip=0, t0=0.0, lyapunov=None
     tangent_error : variational method: the tangent vector enters the error norm (True) or the
         steps are chosen by the state alone and the tangent follows them (False: internal
         numerical differentiation, Bock 1981).
+    method : ``"rk45"`` (Dormand–Prince 5(4)) or ``"dop853"`` (Dormand–Prince 8(5,3)).
     """
     fc, jc = _as_rhs(f), _as_jac(jac)
     fused = variational_rhs is not None
@@ -194,7 +213,7 @@ def periodic_run(f, y0, p, period, n_periods, *, n_skip=0, t0=0.0, lyapunov=None
     logsum = periodic_kernel(fc, jc, fa, fused, mode, x, v0, p, float(t0), float(period),
                              int(n_periods), n_plain, int(n_skip), float(rtol), float(atol),
                              float(max_step), sw_p, sw_ph, sw_t, int(n_dense), float(d0), strobe,
-                             dense, stats, ev, n_ev, bool(tangent_error))
+                             dense, stats, ev, n_ev, bool(tangent_error), method_code(method))
     n_avg = int(n_periods) - max(int(n_skip), n_plain)
     lle = logsum / (n_avg * period) if (mode != MODE_PLAIN and n_avg > 0) else np.nan
     k = np.arange(int(n_skip), int(n_periods))
