@@ -6,24 +6,32 @@ the pipeline's dynamics stage (validation.dynamics_stage.original_parameters: th
 and backlash of the thermal chain at the study's reference point) over the case's Ω range, with the
 run's integrator settings (SweepSettings defaults: LLE "auto"). ``--config reference`` is the
 former benchmark: dynamics.reference_parameters over Ω 0.5–2 (period-1 everywhere), variational
-LLE. For a spread of Ω values it then prints the integrator's accepted steps per mesh period and
-the fraction of rejected steps (over the transient + recorded periods, no LLE).
+LLE.
 
-500 transient + 200 recorded mesh periods per Ω value, LLE, impact states; then the
-speed-up per trajectory (700 mesh periods, no LLE) of the compiled integrator over scipy's
-solve_ivp (RK45, same tolerances, same exact stops: solve_ivp restarted on every smooth piece) on
-a subset of the same points, measured in this run, against two baselines:
+500 transient + 200 recorded mesh periods per Ω value, LLE, impact states, on ``--workers``
+processes: wall time, CPU time of the workers (``RUSAGE_CHILDREN``) and the load average. Then,
+measured in this run on ``--compare-points`` Ω values of the same range (one process, CPU time
+per point, same steady_response as a sweep point):
 
-* **solve_ivp + compiled RHS**: solve_ivp calling the numba ``planetary_rhs`` through a Python
-  wrapper (isolates the integrator; the hardest baseline);
-* **solve_ivp + NumPy RHS**: solve_ivp with a plain NumPy right-hand side of the same model (what a
-  user would write without numba; checked against ``planetary_rhs`` before timing).
+* **integrator paths** against the previous default (RK45, fused tangent J·v, no switching
+  functions): the switching functions of the backlash kinks (the new default), DOP853 with and
+  without them, the full-Jacobian variational equations (J filled and multiplied) instead of
+  the fused J·v; f-evaluations, accepted steps per mesh period and the rejected fraction;
+* **accuracy** of each path on a period-1, a period-2 and a higher-period Ω of the range and on
+  a chaotic one: LLE per period and last Poincaré point against a tight reference (DOP853,
+  rtol 1e-11, atol 1e-14, tangent in the error norm, no switching functions), and for the
+  period-1 point the LLE of the Floquet multipliers (shooting, rtol 1e-12) as an independent
+  value; the tangent-free error norm (``tangent_error=False``) is shown as a rejected candidate;
+* the speed-up per trajectory (700 mesh periods, no LLE) of the compiled integrator over scipy's
+  solve_ivp (RK45, same tolerances, same exact stops: solve_ivp restarted on every smooth piece)
+  on ``--subset`` of the points, against solve_ivp + compiled RHS (through a Python wrapper) and
+  solve_ivp + a plain NumPy RHS of the same model (checked against ``planetary_rhs`` first).
 
 Wall and CPU (process) time are both printed: on a shared machine the wall time includes time
 the workers spent descheduled.
 
     python benchmarks/bifurcation.py [--config run|reference] [--points 1000] [--workers 2]
-        [--subset 4] [--numpy-subset 2] [--stats-points 25]
+        [--compare-points 40] [--subset 4] [--numpy-subset 2] [--stats-points 25]
 """
 import argparse
 import os
@@ -137,26 +145,151 @@ def run_parameters():
 
 
 def step_statistics(params, values, a, res):
-    """Accepted steps per mesh period and rejected-step fraction of plain trajectories."""
+    """Accepted steps per mesh period and rejected-step fraction of plain trajectories, without
+    and with the switching functions of the backlash kinks."""
+    import dataclasses
+
     from planetherm.dynamics import integrate, planetary_system, with_parameter
 
     idx = np.linspace(0, len(values) - 1, min(a.stats_points, len(values))).round().astype(int)
-    per_period, rejected, motions = [], [], []
-    for i in idx:
-        system = planetary_system(with_parameter(params, "omega", float(values[i])))
-        T = system.period
-        n = a.transient + a.record
-        sol = integrate(system.rhs, system.y0, (0.0, n * T), system.p, rtol=a.rtol, atol=a.atol,
-                        switch_period=T, switch_phases=system.switch_phases)
-        per_period.append(sol.naccepted / n)
-        rejected.append(sol.nrejected / max(sol.naccepted + sol.nrejected, 1))
-        motions.append(res.motion[i])
-    per_period, rejected = np.array(per_period), np.array(rejected)
-    print(f"integrator on {len(idx)} Ω values ({', '.join(sorted(set(map(str, motions))))}): accepted steps "
-          f"per mesh period median {np.median(per_period):.1f} (min {per_period.min():.1f}, max "
-          f"{per_period.max():.1f}); rejected steps {100 * np.mean(rejected):.1f} % of all steps "
-          f"(max {100 * rejected.max():.1f} %)")
-    return per_period, rejected
+    motions = sorted(set(str(res.motion[i]) for i in idx))
+    for label, events in (("no switching functions", False), ("switching functions", True)):
+        per_period, rejected, cuts = [], [], []
+        for i in idx:
+            system = planetary_system(with_parameter(params, "omega", float(values[i])))
+            if not events:
+                system = dataclasses.replace(system, events=None, n_events=0)
+            T = system.period
+            n = a.transient + a.record
+            sol = integrate(system.rhs, system.y0, (0.0, n * T), system.p, rtol=a.rtol,
+                            atol=a.atol, switch_period=T, switch_phases=system.switch_phases,
+                            events=system.events, n_events=system.n_events)
+            per_period.append(sol.naccepted / n)
+            rejected.append(sol.nrejected / max(sol.naccepted + sol.nrejected, 1))
+            cuts.append(sol.ncuts / n)
+        per_period, rejected = np.array(per_period), np.array(rejected)
+        print(f"integrator, {label}, on {len(idx)} Ω values ({', '.join(motions)}): accepted "
+              f"steps per mesh period median {np.median(per_period):.1f} (min "
+              f"{per_period.min():.1f}, max {per_period.max():.1f}); rejected steps "
+              f"{100 * np.mean(rejected):.1f} % of all steps (max {100 * rejected.max():.1f} %)"
+              + (f"; steps cut at a located kink {np.mean(cuts):.1f} per mesh period"
+                 if events else ""))
+
+
+#: integrator paths compared point by point: (label, method, switching functions, fused J·v)
+PATHS = (("RK45, J·v, no switching functions (previous default)", "rk45", False, True),
+         ("RK45, J·v, switching functions (default)", "rk45", True, True),
+         ("RK45, full J, switching functions", "rk45", True, False),
+         ("DOP853, J·v, no switching functions", "dop853", False, True),
+         ("DOP853, J·v, switching functions", "dop853", True, True))
+
+
+def _variant(system, events, fused):
+    import dataclasses
+
+    return dataclasses.replace(system, events=system.events if events else None,
+                               n_events=system.n_events if events else 0,
+                               variational_rhs=system.variational_rhs if fused else None)
+
+
+def compare_paths(params, a, lle):
+    """CPU time, f-evaluations and steps of each integrator path on the same Ω values."""
+    from planetherm.dynamics import planetary_system, steady_response, with_parameter
+
+    values = np.linspace(a.start, a.stop, a.compare_points)
+    cpu = np.zeros((len(PATHS), values.size))
+    nfev = np.zeros_like(cpu)
+    acc = np.zeros_like(cpu)
+    rej = np.zeros_like(cpu)
+    for j, om in enumerate(values):
+        base = planetary_system(with_parameter(params, "omega", float(om)))
+        for k, (_, method, events, fused) in enumerate(PATHS):
+            system = _variant(base, events, fused)
+            steady_response(system, n_transient=2, n_record=2, n_dense=16, lyapunov=lle,
+                            method=method)  # compiled already; warm caches
+            t = time.process_time()
+            resp = steady_response(system, n_transient=a.transient, n_record=a.record,
+                                   n_dense=16, lyapunov=lle, rtol=a.rtol, atol=a.atol,
+                                   method=method)
+            cpu[k, j] = time.process_time() - t
+            nfev[k, j] = resp.nfev
+            acc[k, j] = resp.naccepted / (a.transient + a.record)
+            rej[k, j] = resp.nrejected / max(resp.naccepted + resp.nrejected, 1)
+    print(f"integrator paths on {values.size} Ω values of [{a.start}, {a.stop}] (one process, "
+          f"CPU time per point, steady_response as in a sweep; load average "
+          f"{os.getloadavg()[0]:.1f}):")
+    low = values <= 0.3
+    for k, (label, *_rest) in enumerate(PATHS):
+        r = cpu[0] / cpu[k]
+        print(f"  {label}: {1e3 * cpu[k].mean():.1f} ms CPU per point = "
+              f"{cpu[0].sum() / cpu[k].sum():.2f}x the previous default (per point min "
+              f"{r.min():.2f}x, max {r.max():.2f}x; Ω ≤ 0.3: "
+              f"{cpu[0][low].sum() / max(cpu[k][low].sum(), 1e-30):.2f}x, Ω > 0.3: "
+              f"{cpu[0][~low].sum() / cpu[k][~low].sum():.2f}x); f-evals "
+              f"{nfev[k].mean() / 1e3:.0f}k per point ({nfev[0].sum() / nfev[k].sum():.2f}x); "
+              f"accepted steps per mesh period median {np.median(acc[k]):.1f}; rejected "
+              f"{100 * rej[k].mean():.1f} %")
+    return cpu
+
+
+def _motion_points(res):
+    """A period-1, a period-2, a higher-period and a chaotic Ω of the diagram (when present)."""
+    out = []
+    for want in ("period-1", "period-2", "period-high", "chaotic"):
+        for i, m in enumerate(res.motion):
+            kind = str(m)
+            if (kind == want or (want == "period-high" and kind.startswith("period-")
+                                 and kind not in ("period-1", "period-2"))):
+                # the middle one of its kind, away from a window's edge
+                idx = [k for k, mm in enumerate(res.motion) if str(mm) == kind]
+                out.append((kind, float(res.values[idx[len(idx) // 2]])))
+                break
+    return out
+
+
+def accuracy(params, res, a):
+    """LLE and last Poincaré point of every path against a tight reference."""
+    from planetherm.dynamics import (periodic_orbit, planetary_system, steady_response,
+                                     with_parameter)
+
+    print("accuracy against DOP853 at rtol 1e-11, atol 1e-14 (tangent in the error norm, no "
+          "switching functions); |ΔLLE| per mesh period, |Δy| of the last Poincaré point / max|y|:")
+    for kind, om in _motion_points(res):
+        base = planetary_system(with_parameter(params, "omega", om))
+        kw = dict(n_transient=a.transient, n_record=a.record, n_dense=16, lyapunov="variational")
+        ref = steady_response(_variant(base, False, True), rtol=1e-11, atol=1e-14,
+                              method="dop853", **kw)
+        scale = np.max(np.abs(ref.strobe[-1]))
+        line = f"  Ω = {om:.4f} ({kind}): reference LLE {ref.lle_per_period:+.5f} per period"
+        if kind == "period-1":
+            orbit = periodic_orbit(base, ref.strobe[-1], rtol=1e-12, atol=1e-14)
+            floq = np.log(np.max(np.abs(orbit.multipliers)))
+            line += f", Floquet ln|μ|max {floq:+.5f}"
+        print(line)
+        cands = [(label, m, e, f, True) for label, m, e, f in PATHS]
+        cands.append(("RK45, J·v, switching functions, tangent not in the error norm "
+                      "(rejected)", "rk45", True, True, False))
+        for label, method, events, fused, terr in cands:
+            s = _variant(base, events, fused)
+            if terr:
+                r = steady_response(s, rtol=a.rtol, atol=a.atol, method=method, **kw)
+                lle_pp, last = r.lle_per_period, r.strobe[-1]
+            else:
+                from planetherm.dynamics.lyapunov import periodic_run
+
+                n = a.transient + a.record
+                run = periodic_run(s.rhs, s.y0, s.p, s.period, n, n_skip=a.transient,
+                                   n_plain=a.transient - min(100, a.transient // 2),
+                                   lyapunov="variational", jac=s.jac,
+                                   variational_rhs=s.variational_rhs, rtol=a.rtol, atol=a.atol,
+                                   switch_period=s.period, switch_phases=s.switch_phases,
+                                   events=s.events, n_events=s.n_events, method=method,
+                                   tangent_error=False)
+                lle_pp, last = run.lle * s.period, run.strobe[-1]
+            print(f"    {label}: |ΔLLE| {abs(lle_pp - ref.lle_per_period):.1e}, |Δy| "
+                  f"{np.max(np.abs(last - ref.strobe[-1])) / scale:.1e}")
+    print("  (chaotic: trajectories at any two tolerances separate, so only the LLE compares, "
+          "within its finite-time spread)")
 
 
 def main(argv=None):
@@ -171,6 +304,9 @@ def main(argv=None):
     ap.add_argument("--to", dest="stop", type=float, default=None)
     ap.add_argument("--transient", type=int, default=500)
     ap.add_argument("--record", type=int, default=200)
+    ap.add_argument("--compare-points", type=int, default=40,
+                    help="Ω values on which the integrator paths are timed against each other")
+    ap.add_argument("--no-accuracy", action="store_true", help="skip the accuracy table")
     ap.add_argument("--subset", type=int, default=4, help="points timed against solve_ivp")
     ap.add_argument("--numpy-subset", type=int, default=2,
                     help="of those, points also timed against solve_ivp with a NumPy RHS")
@@ -204,22 +340,37 @@ def main(argv=None):
           f"mesh periods, rtol={a.rtol}, atol={a.atol}, LLE {lle}, workers={a.workers}")
     print(f"import (numba cache load): {t_import:.2f} s")
 
+    import resource
+
+    def cpu_now():  # this process and its joined children (the pool's workers)
+        c = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return time.process_time() + c.ru_utime + c.ru_stime
+
     t0 = time.perf_counter()
+    c0 = cpu_now()
     res = bifurcation(params, values, parameter="omega", executor="process", workers=a.workers,
                       n_transient=a.transient, n_record=a.record, n_dense=16,
                       lyapunov=lle, rtol=a.rtol, atol=a.atol)
     wall = time.perf_counter() - t0
-    load = os.getloadavg()[0]
+    cpu = cpu_now() - c0
+    load = os.getloadavg()
     kinds = {}
     for m in res.motion:
         kinds[m] = kinds.get(m, 0) + 1
     print(f"bifurcation diagram with LLE: {wall:.1f} s wall ({wall / a.points * 1e3:.1f} ms per "
-          f"point, {a.workers} workers; load average {load:.1f} on {os.cpu_count()} CPUs); "
-          f"motions: {kinds}; "
+          f"point, {a.workers} workers), CPU {cpu:.1f} s ({cpu / a.points * 1e3:.1f} ms "
+          f"per point; CPU/wall {cpu / wall:.2f}); load average {load[0]:.1f} / {load[1]:.1f} / "
+          f"{load[2]:.1f} (1/5/15 min) on {os.cpu_count()} CPUs; motions: {kinds}; "
           f"LLE/period range [{np.nanmin(res.lle_per_period):.3f}, "
           f"{np.nanmax(res.lle_per_period):.3f}]")
+    print(f"  CPU / workers = {cpu / a.workers:.1f} s: the wall time of these {a.points} points "
+          f"on {a.workers} otherwise idle cores with perfect load balance")
 
     step_statistics(params, values, a, res)
+    if a.compare_points:
+        compare_paths(params, a, lle)
+    if not a.no_accuracy:
+        accuracy(params, res, a)
 
     # speed-up per trajectory (plain, 700 periods) over solve_ivp on a subset of the same points
     from planetherm.dynamics import planetary_rhs
@@ -234,6 +385,7 @@ def main(argv=None):
         system = planetary_system(pars)
         T = system.period
         span = (0.0, (a.transient + a.record) * T)
+        # no switching functions: the scipy backend has none, so both take comparable steps
         kw = dict(rtol=a.rtol, atol=a.atol, switch_period=T, switch_phases=system.switch_phases)
         integrate(system.rhs, system.y0, (0.0, T), system.p, **kw)  # warm
         t_numba = np.inf

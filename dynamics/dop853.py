@@ -10,8 +10,8 @@ steps on a smooth problem.
 Everything else is :func:`planetherm.dynamics.integrator._dopri_core`'s: exact stops at the
 switching instants with stage times clamped inside the current smooth piece, the augmented modes
 (variational, pair), the error norm over the first ``n_err`` components, and the switching
-functions ``g`` of state kinks (the root is located on the cubic Hermite interpolant of the
-rejected step, which costs no extra evaluation).
+functions ``g`` of state kinks (:mod:`.kinks`; the root is located on the cubic Hermite
+interpolant of the rejected step, which costs no extra evaluation).
 """
 from __future__ import annotations
 
@@ -20,8 +20,9 @@ import numpy as np
 from numba import types
 from scipy.integrate._ivp import dop853_coefficients as _dc
 
-from .integrator import (_CUT_MARGIN, _CUT_MAX, _ERR_EXP, _KERNEL_ARGS, _MAX_CUTS, _MAX_FACTOR,
-                         _MIN_FACTOR, _SAFETY, RHS_TYPE, _eval, _next_switch)
+from .integrator import (_ERR_EXP, _KERNEL_ARGS, _MAX_FACTOR, _MIN_FACTOR, _SAFETY, RHS_TYPE,
+                         _eval, _next_switch)
+from .kinks import CUT_MAX, MAX_CUTS, cut_fraction
 
 __all__ = ["dop853_core"]
 
@@ -45,52 +46,6 @@ def _stage(K, s, h, y, ytmp, n_all):
         for j in range(s):
             acc += _A[s, j] * K[j, i]
         ytmp[i] = y[i] + h * acc
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _hermite_cut(g, n_g, t, h, y, ynew, f0, f1, p, ytmp, g0, g1, gm):
-    """Like :func:`~planetherm.dynamics.integrator._event_cut`, on the cubic Hermite interpolant
-    of (y, f0) and (ynew, f1) (Hairer et al. §II.6): fraction of the step to retry, or 2.0."""
-    g(t, y, p, g0)
-    g(t + h, ynew, p, g1)
-    first = 2.0
-    for c in range(n_g):
-        a0, b0 = g0[c], g1[c]
-        if a0 == 0.0 or not (a0 * b0 < 0.0):
-            continue
-        lo, hi, glo, ghi = 0.0, 1.0, a0, b0
-        side = 0
-        x = lo
-        for _ in range(12):
-            x = (lo * ghi - hi * glo) / (ghi - glo)
-            if x >= first or hi - lo < 1e-7:
-                break
-            h00 = (1.0 + 2.0 * x) * (1.0 - x) ** 2
-            h10 = x * (1.0 - x) ** 2
-            h01 = x * x * (3.0 - 2.0 * x)
-            h11 = x * x * (x - 1.0)
-            for i in range(y.size):
-                ytmp[i] = h00 * y[i] + h10 * h * f0[i] + h01 * ynew[i] + h11 * h * f1[i]
-            g(t + x * h, ytmp, p, gm)
-            gx = gm[c]
-            if gx == 0.0:
-                break
-            if gx * glo > 0.0:
-                lo, glo = x, gx
-                if side == -1:
-                    ghi *= 0.5
-                side = -1
-            else:
-                hi, ghi = x, gx
-                if side == 1:
-                    glo *= 0.5
-                side = 1
-        x = hi if hi - lo < 1e-7 else x
-        if x < first:
-            first = x
-    if first > 1.0:
-        return 2.0
-    return first + _CUT_MARGIN
 
 
 def _dop853_core(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period, sw_phases,
@@ -229,9 +184,9 @@ def _dop853_core(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period,
             if h <= min_step:
                 stats[3] = 2
                 return h, i_eval
-            if n_g > 0 and cuts < _MAX_CUTS:
-                theta = _hermite_cut(g, n_g, t, h, y, ynew, k1, kout, p, ytmp, g0, g1, gm)
-                if theta < _CUT_MAX:
+            if n_g > 0 and cuts < MAX_CUTS:
+                theta = cut_fraction(g, n_g, t, h, y, ynew, p, 1, F, k1, kout, ytmp, g0, g1, gm)
+                if theta < CUT_MAX:
                     h = max(theta * h, min_step)
                     cuts += 1
                     if stats.size > 5:

@@ -17,6 +17,12 @@ direction that flips at the pitch point) are handled by *exact stops*: steps nev
 switching instant, and the vector field is evaluated strictly inside the current smooth piece
 (stage times are clamped to ``[t_k + τ, t_{k+1} − τ]`` with τ ≈ 64 ε max(1, |t|)), so the side of
 the jump is never left to rounding.
+
+Kinks of the vector field in the *state* (a backlash boundary: continuous field, jumping
+Jacobian) may be given as switching functions ``g(t, y, p, out)``: a step rejected across a sign
+change of one of them is retried up to just past its root (:mod:`.kinks`) instead of being
+shrunk blindly by a controller that assumes h⁵ error behaviour. They only steer the step size.
+The 8(5,3) pair with the same interface is in :mod:`planetherm.dynamics.dop853`.
 """
 from __future__ import annotations
 
@@ -26,6 +32,9 @@ import numba
 import numpy as np
 from numba import types
 from scipy.integrate._ivp.rk import RK45 as _RK45
+
+from .kinks import CUT_MAX, MAX_CUTS, cut_fraction
+from .scipy_backend import switch_instants
 
 __all__ = [
     "RHS_SIGNATURE",
@@ -213,67 +222,6 @@ def _dense_coefficients(k1, k3, k4, k5, k6, k7, Q):
                        + k5[i] * _P[4, k] + k6[i] * _P[5, k] + k7[i] * _P[6, k])
 
 
-#: a cut step ends this fraction of the step past the located root: the kink is crossed by a
-#: sliver, on which the tangent of the variational equations (whose right-hand side jumps there)
-#: is only first-order accurate; 1e-3 cost the LLE more steps than it saved, 1e-6 does not
-_CUT_MARGIN = 1e-6
-#: retries per step up to a located kink (more were never used in the planetary benchmark)
-_MAX_CUTS = 2
-#: cuts that keep more than this fraction of the step are not worth a retry
-_CUT_MAX = 0.9
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _event_cut(g, n_g, t, h, y, ynew, p, k1, k3, k4, k5, k6, k7, Q, ytmp, g0, g1, gm):
-    """Fraction of the rejected step [t, t + h] at which to retry it, or 2.0 (no sign change).
-
-    The earliest root θ* of the switching functions ``g`` along the step's continuous extension
-    (regula falsi, Illinois variant: Dahlquist & Björck, *Numerical Methods*, §6.2) plus
-    :data:`_CUT_MARGIN`: a kink of the vector field in the state (a backlash boundary) is where
-    an explicit Runge–Kutta step loses its order, so the rejected step is retried up to just
-    past it instead of being shrunk blindly by the controller."""
-    g(t, y, p, g0)
-    g(t + h, ynew, p, g1)
-    first = 2.0
-    have_q = False
-    for c in range(n_g):
-        a0, b0 = g0[c], g1[c]
-        if a0 == 0.0 or not (a0 * b0 < 0.0):
-            continue
-        if not have_q:
-            _dense_coefficients(k1, k3, k4, k5, k6, k7, Q)
-            have_q = True
-        lo, hi, glo, ghi = 0.0, 1.0, a0, b0
-        side = 0
-        x = lo
-        for _ in range(12):
-            x = (lo * ghi - hi * glo) / (ghi - glo)
-            if x >= first or hi - lo < 1e-7:
-                break
-            for i in range(y.size):
-                ytmp[i] = y[i] + h * x * (Q[i, 0] + x * (Q[i, 1] + x * (Q[i, 2] + x * Q[i, 3])))
-            g(t + x * h, ytmp, p, gm)
-            gx = gm[c]
-            if gx == 0.0:
-                break
-            if gx * glo > 0.0:
-                lo, glo = x, gx
-                if side == -1:
-                    ghi *= 0.5
-                side = -1
-            else:
-                hi, ghi = x, gx
-                if side == 1:
-                    glo *= 0.5
-                side = 1
-        x = hi if hi - lo < 1e-7 else x
-        if x < first:
-            first = x
-    if first > 1.0:
-        return 2.0
-    return first + _CUT_MARGIN
-
-
 def _dopri_core(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period, sw_phases,
                 sw_times, t_eval, y_eval, i_eval, stats, g, n_g, n_err):
     """Integrate ``y`` in place from ``t0`` to ``t1`` (> t0).
@@ -282,7 +230,8 @@ def _dopri_core(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period, 
     rows of ``y_eval``. ``h`` is the proposed first step (``<= 0``: choose it). Updates
     ``stats = [nfev, naccepted, nrejected, status, max_steps(, event cuts)]`` and returns
     ``(next_h, i_eval)``. ``g`` with ``n_g > 0`` switching functions: a rejected step across
-    which one of them changes sign is retried up to just past its root (:func:`_event_cut`).
+    which one of them changes sign is retried up to just past its root
+    (:func:`~planetherm.dynamics.kinks.cut_fraction`).
     ``n_err`` > 0: only the first ``n_err`` components enter the error norm.
     """
     n_all = y.size
@@ -423,10 +372,10 @@ def _dopri_core(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period, 
             if h <= min_step:
                 stats[3] = 2
                 return h, i_eval
-            if n_g > 0 and cuts < _MAX_CUTS:
-                theta = _event_cut(g, n_g, t, h, y, ynew, p, k1, k3, k4, k5, k6, k7, Q, ytmp,
-                                   g0, g1, gm)
-                if theta < _CUT_MAX:
+            if n_g > 0 and cuts < MAX_CUTS:
+                _dense_coefficients(k1, k3, k4, k5, k6, k7, Q)
+                theta = cut_fraction(g, n_g, t, h, y, ynew, p, 0, Q, k1, k7, ytmp, g0, g1, gm)
+                if theta < CUT_MAX:
                     h = max(theta * h, min_step)
                     cuts += 1
                     if stats.size > 5:
@@ -517,24 +466,6 @@ class Solution:
         return self.status == 0
 
 
-def switch_instants(t0, t1, switch_period=0.0, switch_phases=(), switch_times=()):
-    """All switching instants strictly inside ``(t0, t1)``, sorted.
-
-    ``switch_period`` T > 0 with ``switch_phases`` φ_k ∈ [0, 1) gives the instants (n + φ_k) T;
-    ``switch_times`` are extra absolute instants.
-    """
-    out = [np.asarray(switch_times, dtype=float).ravel()]
-    phases = np.asarray(switch_phases, dtype=float).ravel()
-    if switch_period > 0 and phases.size:
-        n0 = int(np.floor(t0 / switch_period)) - 1
-        n1 = int(np.ceil(t1 / switch_period)) + 1
-        cyc = np.arange(n0, n1 + 1)
-        out.append(((cyc[:, None] + phases[None, :]) * switch_period).ravel())
-    ts = np.unique(np.concatenate(out))
-    tol = 64 * np.finfo(float).eps * np.maximum(1.0, np.abs(ts))
-    return ts[(ts > t0 + tol) & (ts < t1 - tol)]
-
-
 def _prepare_switches(switch_period, switch_phases, switch_times):
     phases = np.sort(np.mod(np.asarray(switch_phases, dtype=float).ravel(), 1.0))
     phases = np.ascontiguousarray(np.unique(phases))
@@ -546,7 +477,8 @@ def integrate(f, y0, t_span, p=None, *, t_eval=None, rtol=1e-6, atol=1e-9, jac=N
               switch_period=0.0, switch_phases=(), switch_times=(), backend="numba",
               first_step=None, max_step=np.inf, max_steps=50_000_000, events=None, n_events=0,
               method="rk45"):
-    """Integrate ``y' = f(t, y; p)`` with Dormand–Prince 5(4) and exact stops at switching instants.
+    """Integrate ``y' = f(t, y; p)`` with Dormand–Prince 5(4) (or 8(5,3)) and exact stops at
+    switching instants.
 
     Parameters
     ----------
@@ -603,46 +535,9 @@ def integrate(f, y0, t_span, p=None, *, t_eval=None, rtol=1e-6, atol=1e-9, jac=N
         return Solution(te, y_eval, y, int(stats[0]), int(stats[1]), int(stats[2]), status,
                         _MESSAGES[status], "numba", time.perf_counter() - start, int(stats[5]))
     if backend == "scipy":
-        return _integrate_scipy(f, y, t0, t1, p, te, rtol, atol, sw_period, sw_phases, sw_times,
-                                max_step, start, {0: "RK45", 1: "DOP853"}[method_code(method)])
+        from .scipy_backend import integrate_scipy
+
+        return integrate_scipy(f, y, t0, t1, p, te, rtol, atol, sw_period, sw_phases, sw_times,
+                               max_step, start, {0: "RK45", 1: "DOP853"}[method_code(method)])
     from planetherm.errors import InputError
     raise InputError("backend", backend, "'numba' or 'scipy'")
-
-
-def _integrate_scipy(f, y, t0, t1, p, te, rtol, atol, sw_period, sw_phases, sw_times, max_step,
-                     start, method="RK45"):
-    """Reference backend: solve_ivp(method) on each smooth piece, f evaluated inside the piece."""
-    import time
-
-    from scipy.integrate import solve_ivp
-
-    edges = np.concatenate(([t0], switch_instants(t0, t1, sw_period, sw_phases, sw_times), [t1]))
-    y_eval = np.zeros((te.size, y.size))
-    nfev = nacc = 0
-    status = 0
-    buf = np.zeros(y.size)
-    for a, b in zip(edges[:-1], edges[1:]):
-        tau_a = 64 * np.finfo(float).eps * max(1.0, abs(a))
-        tau_b = 64 * np.finfo(float).eps * max(1.0, abs(b))
-        lo, hi = a + tau_a, b - tau_b
-
-        def fun(t, yy, lo=lo, hi=hi):
-            out = np.empty_like(buf)
-            f(min(max(t, lo), hi), np.ascontiguousarray(yy), p, out)
-            return out
-
-        sel = (te >= a) & (te <= b) if a == t0 else (te > a) & (te <= b)
-        ts = te[sel]
-        seg_t = ts if (ts.size and ts[-1] == b) else np.append(ts, b)
-        res = solve_ivp(fun, (a, b), y, method=method, rtol=rtol, atol=atol, t_eval=seg_t,
-                        max_step=max_step)
-        nfev += res.nfev
-        nacc += res.t.size
-        if res.status != 0:
-            status = 3
-            break
-        if ts.size:
-            y_eval[sel] = res.y[:, :ts.size].T
-        y = res.y[:, -1].copy()
-    return Solution(te, y_eval, y, int(nfev), int(nacc), 0, status, _MESSAGES[status], "scipy",
-                    time.perf_counter() - start)

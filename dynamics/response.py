@@ -59,7 +59,8 @@ class SteadyResponse:
     """Steady response over the recorded periods: Poincaré ``strobe`` points (K, n), ``dense``
     samples (K·m, n) at ``t_dense``, ``lle`` (per unit of dimensionless time and ``lle_per_period``),
     ``motion`` (:class:`~planetherm.dynamics.analysis.MotionClass`), ``impacts`` per mesh
-    (planetary systems: dict mesh → list of ImpactState per planet), ``y_final``, counters."""
+    (planetary systems: dict mesh → list of ImpactState per planet), ``y_final``, counters
+    (f-evaluations, accepted and rejected steps over all periods)."""
 
     strobe: np.ndarray
     t_strobe: np.ndarray
@@ -72,6 +73,8 @@ class SteadyResponse:
     y_final: np.ndarray = None
     nfev: int = 0
     status: int = 0
+    naccepted: int = 0
+    nrejected: int = 0
 
     def spectrum(self, component=0):
         return spectrum(self.t_dense, self.dense[:, component])
@@ -79,11 +82,13 @@ class SteadyResponse:
 
 def steady_response(system: ForcedSystem, *, n_transient=500, n_record=200, y0=None,
                     lyapunov="auto", n_dense=32, rtol=1e-6, atol=1e-9, n_max=64, tol=1e-4,
-                    n_align=None) -> SteadyResponse:
+                    n_align=None, method="rk45") -> SteadyResponse:
     """Transient of ``n_transient`` forcing periods, then ``n_record`` recorded periods with
     stroboscopic points, ``n_dense`` samples per period, the LLE (``lyapunov``: "auto",
     "variational", "benettin" or None; the tangent vector is aligned over the last ``n_align``
-    transient periods, default min(100, n_transient//2)) and the motion class."""
+    transient periods, default min(100, n_transient//2)) and the motion class. ``method``: the
+    integrator (``"rk45"`` or ``"dop853"``, see :func:`~planetherm.dynamics.integrator.integrate`);
+    the system's ``events`` steer its steps."""
     if lyapunov == "auto":
         lyapunov = "variational" if system.jac is not None else "benettin"
     n_align = min(100, n_transient // 2) if n_align is None else n_align
@@ -95,7 +100,7 @@ def steady_response(system: ForcedSystem, *, n_transient=500, n_record=200, y0=N
                                         else None),
                        rtol=rtol, atol=atol, switch_period=system.period,
                        switch_phases=system.switch_phases, events=system.events,
-                       n_events=system.n_events)
+                       n_events=system.n_events, method=method)
     lle_pp = run.lle * system.period
     motion = classify_motion(run.strobe, None if lyapunov is None else run.lle, n_max=n_max,
                              tol=tol, period=system.period)
@@ -103,7 +108,8 @@ def steady_response(system: ForcedSystem, *, n_transient=500, n_record=200, y0=N
     if isinstance(system.params, PlanetaryParameters) and n_dense > 0:
         impacts = planetary_impacts(system, run.t_dense, run.dense)
     return SteadyResponse(run.strobe, run.t_strobe, run.dense, run.t_dense, run.lle, lle_pp,
-                          motion, impacts, run.y_final, run.nfev, run.status)
+                          motion, impacts, run.y_final, run.nfev, run.status, run.naccepted,
+                          run.nrejected)
 
 
 TANGENTIAL_BAND = 0.02  # grazing band of the impact states, in units of the characteristic length b_c

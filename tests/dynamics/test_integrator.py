@@ -1,9 +1,9 @@
-"""Compiled Dormand–Prince against scipy's solve_ivp (RK45)."""
+"""Compiled Dormand–Prince 5(4) and 8(5,3) against scipy's solve_ivp (RK45, DOP853)."""
 import numpy as np
 import pytest
 
-from planetherm.dynamics import (integrate, pack_parameters, planetary_rhs, static_state,
-                                 switch_instants, switch_phases)
+from planetherm.dynamics import (integrate, ode_function, pack_parameters, planetary_rhs,
+                                 static_state, switch_instants, switch_phases)
 from planetherm.errors import InputError
 
 from dynamics_helpers import LORENZ_P, lorenz, rattling_parameters, switched_oscillator
@@ -72,3 +72,83 @@ def test_bad_inputs_raise_input_error():
         integrate(lorenz, [1.0, 1.0, 1.0], (1.0, 0.0), LORENZ_P)
     with pytest.raises(InputError):
         integrate(lorenz, [1.0, 1.0, 1.0], (0.0, 1.0), LORENZ_P, backend="matlab")
+
+
+@ode_function
+def dead_zone_oscillator(t, y, p, d):
+    """x'' = −f(x; b) with the backlash dead zone f (model.md §9), unit stiffness; p = (b,)."""
+    b = p[0]
+    d[0] = y[1]
+    d[1] = -(y[0] - b) if y[0] > b else (-(y[0] + b) if y[0] < -b else 0.0)
+
+
+@ode_function
+def dead_zone_boundaries(t, y, p, g):
+    g[0] = y[0] - p[0]
+    g[1] = y[0] + p[0]
+
+
+def _dead_zone_exact(t, b, v):
+    """Closed form of dead_zone_oscillator from (x, x') = (b, v > 0): x = b + v sin t on [0, π],
+    dead zone crossed at −v for 2b/v, x = −b − v sin(t − t2) for π, back at +v for 2b/v; period
+    2π + 4b/v."""
+    t = np.mod(t, 2 * np.pi + 4 * b / v)
+    t2 = np.pi + 2 * b / v
+    t3 = t2 + np.pi
+    x = np.where(t <= np.pi, b + v * np.sin(t),
+                 np.where(t <= t2, b - v * (t - np.pi),
+                          np.where(t <= t3, -b - v * np.sin(t - t2), -b + v * (t - t3))))
+    return x
+
+
+@pytest.mark.parametrize("method", ["rk45", "dop853"])
+def test_switching_functions_at_backlash_kinks_keep_accuracy_and_save_rejections(method):
+    """A rejected step across a kink of the field in the state is retried up to just past the
+    located root: fewer rejected steps, and the closed-form solution is still met."""
+    b, v, periods = 0.3, 1.0, 25
+    P = 2 * np.pi + 4 * b / v
+    te = np.linspace(0.0, periods * P, 2001)
+    kw = dict(t_eval=te, rtol=1e-10, atol=1e-12, method=method)
+    blind = integrate(dead_zone_oscillator, [b, v], (0.0, periods * P), np.array([b]), **kw)
+    cut = integrate(dead_zone_oscillator, [b, v], (0.0, periods * P), np.array([b]),
+                    events=dead_zone_boundaries, n_events=2, **kw)
+    exact = _dead_zone_exact(te, b, v)
+    for sol in (blind, cut):
+        assert sol.success
+        # 100 kinks met with the error test in charge; the neutral oscillator's phase error
+        # grows with time (measured 0.4–2.1e-7 over the four runs)
+        assert np.max(np.abs(sol.y[:, 0] - exact)) < 5e-7
+        np.testing.assert_allclose(sol.y_final, [b, v], atol=5e-7)
+    assert cut.ncuts >= 2 * periods  # the kinks were found (4 per period; not all need a cut)
+    assert cut.nrejected < 0.5 * blind.nrejected, (cut.nrejected, blind.nrejected)
+    assert cut.nfev < blind.nfev
+
+
+def test_dop853_matches_scipy_dop853_step_for_step():
+    """Same tableau (scipy's dop853_coefficients), error norm and controller as scipy's DOP853:
+    over 10 time units of the chaotic Lorenz flow only identical steps agree to 1e-11."""
+    te = np.linspace(0.0, 10.0, 41)
+    kw = dict(t_eval=te, rtol=1e-10, atol=1e-12, method="dop853")
+    a = integrate(lorenz, [1.0, 1.0, 1.0], (0.0, 10.0), LORENZ_P, **kw)
+    b = integrate(lorenz, [1.0, 1.0, 1.0], (0.0, 10.0), LORENZ_P, backend="scipy", **kw)
+    assert a.success and b.success
+    np.testing.assert_allclose(a.y, b.y, rtol=0, atol=1e-11)  # 7th-order dense output too
+    rk = integrate(lorenz, [1.0, 1.0, 1.0], (0.0, 10.0), LORENZ_P, rtol=1e-10, atol=1e-12)
+    assert a.nfev < 0.5 * rk.nfev  # the 8th-order pair on a smooth flow at a tight tolerance
+
+
+def test_dop853_exact_stops_match_scipy_dop853():
+    p = np.array([1.7])
+    kw = dict(rtol=1e-10, atol=1e-12, switch_period=1.7, switch_phases=[0.0, 0.3],
+              method="dop853")
+    stop = integrate(switched_oscillator, [1.0, 0.0], (0.0, 50.0), p, **kw)
+    ref = integrate(switched_oscillator, [1.0, 0.0], (0.0, 50.0), p, backend="scipy", **kw)
+    np.testing.assert_allclose(stop.y_final, ref.y_final, rtol=1e-9, atol=1e-11)
+
+
+def test_bad_method_and_events_raise_input_error():
+    with pytest.raises(InputError, match="method"):
+        integrate(lorenz, [1.0, 1.0, 1.0], (0.0, 1.0), LORENZ_P, method="rk4")
+    with pytest.raises(InputError, match="n_events"):
+        integrate(dead_zone_oscillator, [0.3, 1.0], (0.0, 1.0), np.array([0.3]),
+                  events=dead_zone_boundaries, n_events=0)

@@ -36,3 +36,29 @@ def test_linear_oscillator_lle_is_minus_zeta_omega():
                                t_transient=20 * np.pi, t_average=400 * np.pi,
                                renormalization_interval=2 * np.pi, jac=jac, d0=1e-6)
         assert res.lle == pytest.approx(-zeta, rel=1e-3), (jac, res.method)
+
+
+def test_variational_lle_across_located_backlash_kinks_equals_floquet_exponent():
+    """Period-1 rattling orbit (single-sided impacts: every period crosses the backlash kinks):
+    the variational LLE with the switching functions steering the steps equals ln|μ|max / T of
+    the Floquet multipliers (shooting at rtol 1e-12; test_shooting checks that monodromy
+    against finite differences of scipy's DOP853). The dominant multiplier is real and
+    separated (|μ| 0.918 against 0.569), so 200 averaged periods leave no finite-time bias
+    above 1e-8 — a tangent carried wrongly across the kinks would show at 1e-3 and more."""
+    from planetherm.dynamics import periodic_orbit, periodic_run, planetary_system, steady_response
+
+    from dynamics_helpers import rattling_parameters
+
+    system = planetary_system(rattling_parameters(omega=0.7))
+    T = system.period
+    warm = steady_response(system, n_transient=300, n_record=4, n_dense=32, lyapunov=None)
+    orbit = periodic_orbit(system, warm.strobe[-1], rtol=1e-12, atol=1e-14)
+    assert orbit.converged
+    floquet = np.log(np.max(np.abs(orbit.multipliers)))
+    run = periodic_run(system.rhs, orbit.state, system.p, T, 300, n_skip=100, n_plain=50,
+                       lyapunov="variational", jac=system.jac,
+                       variational_rhs=system.variational_rhs, switch_period=T,
+                       switch_phases=system.switch_phases, events=system.events,
+                       n_events=system.n_events, rtol=1e-8, atol=1e-11)
+    assert run.ncuts > 100  # the kinks were met and located
+    assert run.lle * T == pytest.approx(floquet, rel=1e-5)

@@ -250,3 +250,75 @@ def test_fused_variational_lle_equals_jacobian_lle():
     assert a.nfev == b.nfev
     assert a.lle == pytest.approx(b.lle, rel=1e-6, abs=1e-10)
     np.testing.assert_allclose(a.strobe, b.strobe, rtol=1e-8, atol=1e-10)
+
+
+def _te(mesh, phi):
+    """e(φ) = Σ a_h cos 2πhφ + b_h sin 2πhφ (parameters docstring), in metres."""
+    h = np.arange(1, len(mesh.transmission_error_cos_m) + 1)
+    arg = 2 * np.pi * np.outer(phi, h)
+    return (np.cos(arg) @ np.asarray(mesh.transmission_error_cos_m)
+            + np.sin(arg) @ np.asarray(mesh.transmission_error_sin_m))
+
+
+def _twenty_harmonic_set(omega=1.3):
+    """Rattling set with a 20-harmonic Fourier stiffness (as the run's chain stiffness) and a
+    two-harmonic TE on both meshes."""
+    params = rattling_parameters(omega=omega)
+    rng = np.random.default_rng(3)
+    k0 = params.sun_planet.stiffness.mean
+    st = MeshStiffness.fourier(k0, 0.1 * k0 * rng.standard_normal(20) / np.arange(1, 21),
+                               0.1 * k0 * rng.standard_normal(20) / np.arange(1, 21))
+    sp = dataclasses.replace(params.sun_planet, stiffness=st, transmission_error_cos_m=(3e-6, 1e-6),
+                             transmission_error_sin_m=(1e-6, -5e-7))
+    pr = dataclasses.replace(params.planet_ring, stiffness=st.scaled(1.2),
+                             transmission_error_cos_m=(2e-6,), transmission_error_sin_m=(1e-6,))
+    return dataclasses.replace(params, sun_planet=sp, planet_ring=pr)
+
+
+def test_stiffness_and_te_waves_equal_their_series_after_many_mesh_periods():
+    """κ(t) and δ from the packed model (one cos/sin pair of Ωt per evaluation, each mesh's angle
+    by the addition theorem) against MeshStiffness.__call__ and the TE series evaluated with
+    numpy's cos/sin of every harmonic, up to 10⁴ mesh periods (where Ωt/2π is large)."""
+    params = _twenty_harmonic_set()
+    p = pack_parameters(params)
+    n, T, bc = params.n_planets, params.mesh_period, params.reference_length
+    kbar = params.reference_stiffness
+    t = np.concatenate([np.linspace(0, 3 * T, 97), 1e4 * T + np.linspace(0, T, 31)])
+    y = static_state(params, p)
+    Y = np.tile(y, (t.size, 1))
+    mq = mesh_quantities(p, t, Y)
+    for j, (mesh, gam) in enumerate(((params.sun_planet, params.sun_planet_phases),
+                                     (params.planet_ring, params.planet_ring_phases))):
+        for i in range(n):
+            phi = np.mod(params.omega * t / (2 * np.pi) - gam[i], 1.0)
+            np.testing.assert_allclose(mq.stiffness_all[j][:, i], mesh.stiffness(phi) / kbar,
+                                       rtol=1e-10)
+            x = y[0] - y[1 + i] if j == 0 else y[1 + i]
+            np.testing.assert_allclose(mq.deflection_all[j][:, i], x - _te(mesh, phi) / bc,
+                                       rtol=0, atol=1e-10 * max(1.0, abs(x)))
+
+
+def test_switching_functions_are_the_backlash_boundaries():
+    """planetary_switching = (δ_s − b_s, δ_s + b_s, δ_r − b_r, δ_r + b_r) per planet, with δ by
+    hand from model.md §9 (δ_si = z − w_i − e_si, δ_ri = w_i − e_ri) and the TE series."""
+    from planetherm.dynamics.model import planetary_switching
+
+    params = _twenty_harmonic_set()
+    p = pack_parameters(params)
+    n, bc = params.n_planets, params.reference_length
+    b_s = params.sun_planet.backlash_per_planet(n) / bc
+    b_r = params.planet_ring.backlash_per_planet(n) / bc
+    rng = np.random.default_rng(11)
+    for _ in range(6):
+        y = static_state(params, p) + 0.5 * rng.standard_normal(2 * n + 2)
+        t = float(rng.uniform(0, 500 * params.mesh_period))
+        g = np.zeros(4 * n)
+        planetary_switching(t, y, p, g)
+        cyc = params.omega * t / (2 * np.pi)
+        for i in range(n):
+            e_s = _te(params.sun_planet, [cyc - params.sun_planet_phases[i]])[0] / bc
+            e_r = _te(params.planet_ring, [cyc - params.planet_ring_phases[i]])[0] / bc
+            d_s, d_r = y[0] - y[1 + i] - e_s, y[1 + i] - e_r
+            np.testing.assert_allclose(g[4 * i:4 * i + 4],
+                                       [d_s - b_s[i], d_s + b_s[i], d_r - b_r[i], d_r + b_r[i]],
+                                       rtol=1e-12, atol=1e-12)
