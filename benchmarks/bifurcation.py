@@ -252,13 +252,17 @@ def accuracy(params, res, a):
     from planetherm.dynamics import (periodic_orbit, planetary_system, steady_response,
                                      with_parameter)
 
-    print("accuracy against DOP853 at rtol 1e-11, atol 1e-14 (tangent in the error norm, no "
+    print("accuracy against RK45 at rtol 1e-10, atol 1e-13 (tangent in the error norm, no "
           "switching functions); |ΔLLE| per mesh period, |Δy| of the last Poincaré point / max|y|:")
     for kind, om in _motion_points(res):
         base = planetary_system(with_parameter(params, "omega", om))
         kw = dict(n_transient=a.transient, n_record=a.record, n_dense=16, lyapunov="variational")
-        ref = steady_response(_variant(base, False, True), rtol=1e-11, atol=1e-14,
-                              method="dop853", **kw)
+        # RK45, not DOP853: at rtol 1e-11 the 8th-order pair stalls at the kinks of rattling
+        # orbits ("step size less than spacing between numbers")
+        ref = steady_response(_variant(base, False, True), rtol=1e-10, atol=1e-13, **kw)
+        if ref.status != 0:
+            print(f"  Ω = {om:.4f} ({kind}): reference failed (status {ref.status}), skipped")
+            continue
         scale = np.max(np.abs(ref.strobe[-1]))
         line = f"  Ω = {om:.4f} ({kind}): reference LLE {ref.lle_per_period:+.5f} per period"
         if kind == "period-1":
@@ -307,7 +311,8 @@ def main(argv=None):
     ap.add_argument("--compare-points", type=int, default=40,
                     help="Ω values on which the integrator paths are timed against each other")
     ap.add_argument("--no-accuracy", action="store_true", help="skip the accuracy table")
-    ap.add_argument("--subset", type=int, default=4, help="points timed against solve_ivp")
+    ap.add_argument("--subset", type=int, default=4,
+                    help="points timed against solve_ivp (0: skip that part)")
     ap.add_argument("--numpy-subset", type=int, default=2,
                     help="of those, points also timed against solve_ivp with a NumPy RHS")
     ap.add_argument("--numpy-periods", type=int, default=100,
@@ -372,9 +377,17 @@ def main(argv=None):
     if not a.no_accuracy:
         accuracy(params, res, a)
 
+    if a.output:
+        from planetherm.dynamics.plots import plot_bifurcation
+
+        res.save(a.output)
+        plot_bifurcation(res, path=os.path.join(a.output, "bifurcation.png"), xlabel="Ω")
+        print(f"wrote {a.output}")
     # speed-up per trajectory (plain, 700 periods) over solve_ivp on a subset of the same points
     from planetherm.dynamics import planetary_rhs
 
+    if a.subset < 1:
+        return 0
     sub = values[np.linspace(0, a.points - 1, a.subset).round().astype(int)]
     sub_np = set(sub[np.linspace(0, a.subset - 1, min(a.numpy_subset, a.subset)).round()
                      .astype(int)].tolist()) if a.numpy_subset else set()
@@ -432,12 +445,6 @@ def main(argv=None):
         print(f"speed-up per {a.numpy_periods}-period trajectory over solve_ivp(RK45) + NumPy RHS: "
               f"median "
               f"{np.median(r_np):.0f}x (min {np.min(r_np):.0f}x, max {np.max(r_np):.0f}x)")
-    if a.output:
-        from planetherm.dynamics.plots import plot_bifurcation
-
-        res.save(a.output)
-        plot_bifurcation(res, path=os.path.join(a.output, "bifurcation.png"), xlabel="Ω")
-        print(f"wrote {a.output}")
     return 0
 
 
