@@ -173,10 +173,14 @@ def test_period_doubling_bubble_of_the_planetary_set_is_followed_and_closed():
     bubble = branch.children[0]
     assert bubble.period_multiple == 2 and bubble.stop_reason.startswith("rejoined")
     assert abs(bubble.values[0] - pds[0]) < 2e-3 and abs(bubble.values[-1] - pds[1]) < 2e-3
-    # brute force as a rig run-up: state carried from Ω = 0.33 (where the continuation started)
+    # brute force as a rig run-up: state carried from Ω = 0.33 (where the continuation started).
+    # rtol 1e-8: at the sweep default 1e-6 the run-up's two Poincaré points carry 1–3e-5 of
+    # integration error against the rtol-1e-9 orbit (measured: 9.9e-6 and 2.7e-5 with the
+    # integrator before the switching functions, 1.4e-5 and 2.8e-5 with them), i.e. the bound
+    # below was met by 1 %; at 1e-8 they are 2e-7 before and 1.3e-9 now
     grid = np.array([0.33, 0.335, 0.34, 0.345, 0.35])
     brute = bifurcation(factory, grid, executor="serial", chunks=1, n_transient=400,
-                        n_record=64, lyapunov=None)
+                        n_record=64, lyapunov=None, rtol=1e-8, atol=1e-11)
     assert list(brute.period[grid < pds[0]]) == [1, 1, 1] and brute.period[-1] == 2
     om = 0.35
     j = int(np.argmin(np.abs(bubble.values - om)))
