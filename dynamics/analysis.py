@@ -91,17 +91,22 @@ def zero_one_test(x, n_c=100, seed=0):
     cs = rng.uniform(np.pi / 5, 4 * np.pi / 5, n_c)
     j = np.arange(1, N + 1)
     n = np.arange(1, ncut + 1)
-    Ks = []
-    for c in cs:
-        pc = np.cumsum(x * np.cos(j * c))
-        qc = np.cumsum(x * np.sin(j * c))
-        M = np.array([np.mean((pc[k:] - pc[:-k]) ** 2 + (qc[k:] - qc[:-k]) ** 2) for k in n])
-        Vosc = np.mean(x) ** 2 * (1 - np.cos(n * c)) / (1 - np.cos(c))
-        D = M - Vosc
-        if np.std(D) == 0:
-            Ks.append(0.0)
-            continue
-        Ks.append(np.corrcoef(n, D)[0, 1])
+    # all c at once (rows): the per-c loop of small arrays cost 20 ms per chaotic sweep point
+    arg = np.outer(cs, j)
+    pc = np.cumsum(x * np.cos(arg), axis=1)
+    qc = np.cumsum(x * np.sin(arg), axis=1)
+    M = np.empty((n_c, ncut))
+    for i, k in enumerate(n):
+        M[:, i] = np.mean((pc[:, k:] - pc[:, :-k]) ** 2 + (qc[:, k:] - qc[:, :-k]) ** 2, axis=1)
+    Vosc = np.mean(x) ** 2 * (1 - np.cos(np.outer(cs, n))) / (1 - np.cos(cs))[:, None]
+    D = M - Vosc
+    # Pearson correlation of (n, D_c) for every c; K = 0 where D_c is constant
+    nm = n - n.mean()
+    Dm = D - D.mean(axis=1, keepdims=True)
+    flat = np.std(D, axis=1) == 0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        Ks = (Dm @ nm) / np.sqrt(np.sum(Dm ** 2, axis=1) * np.sum(nm ** 2))
+    Ks[flat] = 0.0
     return float(np.median(Ks))
 
 

@@ -97,3 +97,34 @@ def test_backlash_shift_without_back_contact_keeps_the_impact_state():
     # it grazing once b ≥ 2 — the relabelling this test guards against
     d = 2.04 + np.sin(2 * np.pi * t)
     assert impact_state(d + 2.0, 3.0, band).state == "none"
+
+
+def _zero_one_loop(x, n_c=100, seed=0):
+    """Gottwald & Melbourne (2009), correlation method, written out one c at a time (the
+    reference for the vectorised zero_one_test)."""
+    x = np.asarray(x, float)
+    x = x - x.mean()
+    N = x.size
+    ncut = N // 10
+    cs = np.random.default_rng(seed).uniform(np.pi / 5, 4 * np.pi / 5, n_c)
+    j = np.arange(1, N + 1)
+    n = np.arange(1, ncut + 1)
+    Ks = []
+    for c in cs:
+        pc = np.cumsum(x * np.cos(j * c))
+        qc = np.cumsum(x * np.sin(j * c))
+        M = np.array([np.mean((pc[k:] - pc[:-k]) ** 2 + (qc[k:] - qc[:-k]) ** 2) for k in n])
+        D = M - np.mean(x) ** 2 * (1 - np.cos(n * c)) / (1 - np.cos(c))
+        Ks.append(0.0 if np.std(D) == 0 else np.corrcoef(n, D)[0, 1])
+    return float(np.median(Ks))
+
+
+def test_zero_one_test_equals_the_one_c_at_a_time_definition():
+    rng = np.random.default_rng(5)
+    logistic = [0.3]
+    for _ in range(299):
+        logistic.append(3.97 * logistic[-1] * (1 - logistic[-1]))  # chaotic map
+    signals = (np.array(logistic), np.sin(0.7 * np.arange(250)) + np.sin(np.sqrt(2) * np.arange(250)),
+               rng.standard_normal(200), np.ones(120))
+    for x in signals:
+        assert zero_one_test(x) == pytest.approx(_zero_one_loop(x), abs=1e-12)
