@@ -28,12 +28,23 @@ from .dop853 import dop853_core
 __all__ = ["largest_lyapunov", "LyapunovResult", "periodic_run", "PeriodicRun"]
 
 
+@numba.njit(cache=True, inline="always")
+def _span(method, f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period, sw_phases,
+          sw_times, t_eval, y_eval, i_eval, stats, g, n_g, n_err):
+    """One interval with the kernel of ``method`` (0 RK45, 1 DOP853)."""
+    if method == 1:
+        return dop853_core(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period,
+                           sw_phases, sw_times, t_eval, y_eval, i_eval, stats, g, n_g, n_err)
+    return dopri_core(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period, sw_phases,
+                      sw_times, t_eval, y_eval, i_eval, stats, g, n_g, n_err)
+
+
 def _periodic_kernel(f, jac, fa, fused, mode, x, v0, p, t0, period, n_periods, n_plain, n_skip,
                      rtol, atol, max_step, sw_period, sw_phases, sw_times, n_dense, d0, strobe_out,
                      dense_out, stats, g, n_g, tangent_error, method):
     n = x.size
-    # variational: the tangent is the derivative of the state's own steps (internal
-    # differentiation, Bock 1981) unless tangent_error puts it into the error norm too
+    # tangent_error False: the steps follow the state alone and the tangent is the derivative
+    # of those steps (internal numerical differentiation, Bock 1981); True keeps it in the norm
     n_err_aug = n if (mode == 1 and not tangent_error) else 0
     y_plain = x.copy()
     y_aug = np.empty(2 * n)
@@ -66,23 +77,13 @@ def _periodic_kernel(f, jac, fa, fused, mode, x, v0, p, t0, period, n_periods, n
         tev = t_dense[:nd] if nd > 0 else empty_t
         if augmented:
             if fused:  # fa(t, [y, v]) = [f, J v] in one call: a plain ODE of twice the size
-                if method == 1:
-                    h, _ = dop853_core(fa, jac, 0, ta, tb, y_aug, p, rtol, atol, h, max_step,
-                                       sw_period, sw_phases, sw_times, tev, dense_aug, 0, stats, g,
-                                       n_g, n_err_aug)
-                else:
-                    h, _ = dopri_core(fa, jac, 0, ta, tb, y_aug, p, rtol, atol, h, max_step,
-                                      sw_period, sw_phases, sw_times, tev, dense_aug, 0, stats, g,
-                                      n_g, n_err_aug)
+                h, _ = _span(method, fa, jac, 0, ta, tb, y_aug, p, rtol, atol, h, max_step,
+                             sw_period, sw_phases, sw_times, tev, dense_aug, 0, stats, g, n_g,
+                             n_err_aug)
             else:
-                if method == 1:
-                    h, _ = dop853_core(f, jac, mode, ta, tb, y_aug, p, rtol, atol, h, max_step,
-                                       sw_period, sw_phases, sw_times, tev, dense_aug, 0, stats, g,
-                                       n_g, n_err_aug)
-                else:
-                    h, _ = dopri_core(f, jac, mode, ta, tb, y_aug, p, rtol, atol, h, max_step,
-                                      sw_period, sw_phases, sw_times, tev, dense_aug, 0, stats, g,
-                                      n_g, n_err_aug)
+                h, _ = _span(method, f, jac, mode, ta, tb, y_aug, p, rtol, atol, h, max_step,
+                             sw_period, sw_phases, sw_times, tev, dense_aug, 0, stats, g, n_g,
+                             n_err_aug)
             for i in range(n):
                 y_plain[i] = y_aug[i]
             for j in range(nd):
@@ -106,14 +107,8 @@ def _periodic_kernel(f, jac, fa, fused, mode, x, v0, p, t0, period, n_periods, n
                 if record:
                     logsum += np.log(s / d0)
         else:
-            if method == 1:
-                h, _ = dop853_core(f, jac, 0, ta, tb, y_plain, p, rtol, atol, h, max_step,
-                                   sw_period, sw_phases, sw_times, tev, dense_plain, 0, stats, g,
-                                   n_g, 0)
-            else:
-                h, _ = dopri_core(f, jac, 0, ta, tb, y_plain, p, rtol, atol, h, max_step,
-                                  sw_period, sw_phases, sw_times, tev, dense_plain, 0, stats, g,
-                                  n_g, 0)
+            h, _ = _span(method, f, jac, 0, ta, tb, y_plain, p, rtol, atol, h, max_step,
+                         sw_period, sw_phases, sw_times, tev, dense_plain, 0, stats, g, n_g, 0)
             for j in range(nd):
                 for i in range(n):
                     dense_out[(k - n_skip) * n_dense + j, i] = dense_plain[j, i]
