@@ -253,7 +253,8 @@ def accuracy(params, res, a):
                                      with_parameter)
 
     print("accuracy against RK45 at rtol 1e-10, atol 1e-13 (tangent in the error norm, no "
-          "switching functions); |ΔLLE| per mesh period, |Δy| of the last Poincaré point / max|y|:")
+          "switching functions); |ΔLLE| per mesh period, |Δy| of the last Poincaré point from the "
+          "nearest of the reference's last n (period-n; n = 1 otherwise) / max|y|:")
     for kind, om in _motion_points(res):
         base = planetary_system(with_parameter(params, "omega", om))
         kw = dict(n_transient=a.transient, n_record=a.record, n_dense=16, lyapunov="variational")
@@ -264,6 +265,9 @@ def accuracy(params, res, a):
             print(f"  Ω = {om:.4f} ({kind}): reference failed (status {ref.status}), skipped")
             continue
         scale = np.max(np.abs(ref.strobe[-1]))
+        # a period-n orbit reached after a different transient may end at another of its points
+        m = ref.motion.period if ref.motion.period > 0 else 1
+        tail = ref.strobe[-m:]
         line = f"  Ω = {om:.4f} ({kind}): reference LLE {ref.lle_per_period:+.5f} per period"
         if kind == "period-1":
             orbit = periodic_orbit(base, ref.strobe[-1], rtol=1e-12, atol=1e-14)
@@ -290,8 +294,8 @@ def accuracy(params, res, a):
                                    events=s.events, n_events=s.n_events, method=method,
                                    tangent_error=False)
                 lle_pp, last = run.lle * s.period, run.strobe[-1]
-            print(f"    {label}: |ΔLLE| {abs(lle_pp - ref.lle_per_period):.1e}, |Δy| "
-                  f"{np.max(np.abs(last - ref.strobe[-1])) / scale:.1e}")
+            dy = np.min(np.max(np.abs(last[None, :] - tail), axis=1)) / scale
+            print(f"    {label}: |ΔLLE| {abs(lle_pp - ref.lle_per_period):.1e}, |Δy| {dy:.1e}")
     print("  (chaotic: trajectories at any two tolerances separate, so only the LLE compares, "
           "within its finite-time spread)")
 
