@@ -17,6 +17,12 @@ direction that flips at the pitch point) are handled by *exact stops*: steps nev
 switching instant, and the vector field is evaluated strictly inside the current smooth piece
 (stage times are clamped to ``[t_k + τ, t_{k+1} − τ]`` with τ ≈ 64 ε max(1, |t|)), so the side of
 the jump is never left to rounding.
+
+Kinks of the vector field in the *state* (a backlash boundary: continuous field, jumping
+Jacobian) may be given as switching functions ``g(t, y, p, out)``: a step rejected across a sign
+change of one of them is retried up to just past its root (:mod:`.kinks`) instead of being
+shrunk blindly by a controller that assumes h⁵ error behaviour. They only steer the step size.
+The 8(5,3) pair with the same interface is in :mod:`planetherm.dynamics.dop853`.
 """
 from __future__ import annotations
 
@@ -26,6 +32,9 @@ import numba
 import numpy as np
 from numba import types
 from scipy.integrate._ivp.rk import RK45 as _RK45
+
+from .kinks import CUT_MAX, MAX_CUTS, cut_fraction
+from .scipy_backend import switch_instants
 
 __all__ = [
     "RHS_SIGNATURE",
@@ -95,6 +104,11 @@ def no_jacobian(t, y, p, J):  # pragma: no cover - placeholder when no Jacobian 
     J[:, :] = 0.0
 
 
+@numba.njit(RHS_SIGNATURE, cache=True)
+def no_events(t, y, p, out):  # pragma: no cover - placeholder when no switching function is used
+    pass
+
+
 def _as_rhs(f):
     """Return a numba dispatcher compiled for :data:`RHS_SIGNATURE`."""
     if isinstance(f, numba.core.registry.CPUDispatcher):
@@ -102,6 +116,28 @@ def _as_rhs(f):
             f.compile(RHS_SIGNATURE)
         return f
     return numba.njit(RHS_SIGNATURE)(f)
+
+
+#: ``method`` names of the compiled kernels (codes passed to the period loop)
+METHODS = {"rk45": 0, "dop853": 1}
+
+
+def method_code(method):
+    """Kernel code of ``method`` ("rk45" or "dop853"); anything else → InputError."""
+    if method not in METHODS:
+        from planetherm.errors import InputError
+        raise InputError("method", method, "'rk45' (Dormand–Prince 5(4)) or 'dop853' (8(5,3))")
+    return METHODS[method]
+
+
+def _as_events(events, n_events):
+    """(compiled switching function, count) for the kernels; (no_events, 0) without one."""
+    if events is None:
+        return no_events, 0
+    if isinstance(n_events, bool) or not isinstance(n_events, (int, np.integer)) or n_events < 1:
+        from planetherm.errors import InputError
+        raise InputError("n_events", n_events, "an integer >= 1 when events is given")
+    return _as_rhs(events), int(n_events)
 
 
 def _as_jac(jac):
@@ -177,13 +213,26 @@ def _rms(v):
     return np.sqrt(s / v.size)
 
 
-def _dopri_kernel(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period, sw_phases,
-                 sw_times, t_eval, y_eval, i_eval, stats):
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _dense_coefficients(k1, k3, k4, k5, k6, k7, Q):
+    """Coefficients of scipy's 4th-order continuous extension on the current step."""
+    for i in range(k1.size):
+        for k in range(4):
+            Q[i, k] = (k1[i] * _P[0, k] + k3[i] * _P[2, k] + k4[i] * _P[3, k]
+                       + k5[i] * _P[4, k] + k6[i] * _P[5, k] + k7[i] * _P[6, k])
+
+
+def _dopri_core(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period, sw_phases,
+                sw_times, t_eval, y_eval, i_eval, stats, g, n_g, n_err):
     """Integrate ``y`` in place from ``t0`` to ``t1`` (> t0).
 
     Writes the dense-output state at ``t_eval[i_eval:]`` (sorted, inside ``[t0, t1]``) into the
     rows of ``y_eval``. ``h`` is the proposed first step (``<= 0``: choose it). Updates
-    ``stats = [nfev, naccepted, nrejected, status]`` and returns ``(next_h, i_eval)``.
+    ``stats = [nfev, naccepted, nrejected, status, max_steps(, event cuts)]`` and returns
+    ``(next_h, i_eval)``. ``g`` with ``n_g > 0`` switching functions: a rejected step across
+    which one of them changes sign is retried up to just past its root
+    (:func:`~planetherm.dynamics.kinks.cut_fraction`).
+    ``n_err`` > 0: only the first ``n_err`` components enter the error norm.
     """
     n_all = y.size
     n = n_all if mode == 0 else n_all // 2
@@ -204,6 +253,10 @@ def _dopri_kernel(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period
     err = np.empty(n_all)
     Q = np.empty((n_all, 4))
     eps = 2.220446049250313e-16
+    ne = n_all if (n_err <= 0 or n_err > n_all) else n_err
+    g0 = np.empty(max(n_g, 1))
+    g1 = np.empty(max(n_g, 1))
+    gm = np.empty(max(n_g, 1))
 
     t = t0
     seg_lo = -np.inf
@@ -258,6 +311,7 @@ def _dopri_kernel(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period
         min_step = 10.0 * eps * max(abs(t), 1e-300)
         h = min(max(h, min_step), max_step)
         rejected = False
+        cuts = 0
         while True:
             h_natural = h
             landing = t + h >= t_stop
@@ -290,12 +344,12 @@ def _dopri_kernel(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period
                                       + B6 * k6[i])
             stats[0] += _eval(f, jac, mode, te, ynew, p, k7, xa, xb, da, db, J)
             ss = 0.0
-            for i in range(n_all):
+            for i in range(ne):
                 sc = atol + max(abs(y[i]), abs(ynew[i])) * rtol
                 ei = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i]
                           + E7 * k7[i]) / sc
                 ss += ei * ei
-            en = np.sqrt(ss / n_all)
+            en = np.sqrt(ss / ne)
             if not np.isfinite(en):
                 if h <= min_step:
                     stats[3] = 3
@@ -318,6 +372,15 @@ def _dopri_kernel(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period
             if h <= min_step:
                 stats[3] = 2
                 return h, i_eval
+            if n_g > 0 and cuts < MAX_CUTS:
+                _dense_coefficients(k1, k3, k4, k5, k6, k7, Q)
+                theta = cut_fraction(g, n_g, t, h, y, ynew, p, 0, Q, k1, k7, ytmp, g0, g1, gm)
+                if theta < CUT_MAX:
+                    h = max(theta * h, min_step)
+                    cuts += 1
+                    if stats.size > 5:
+                        stats[5] += 1
+                    continue
             h = max(h * max(_MIN_FACTOR, _SAFETY * en ** _ERR_EXP), min_step)
             rejected = True
             stats[2] += 1
@@ -325,10 +388,7 @@ def _dopri_kernel(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period
         # accepted step [t, t + h]; dense output on it
         t_new = t_stop if landing else t + h
         if i_eval < n_eval and t_eval[i_eval] <= t_new:
-            for i in range(n_all):
-                for k in range(4):
-                    Q[i, k] = (k1[i] * _P[0, k] + k3[i] * _P[2, k] + k4[i] * _P[3, k]
-                               + k5[i] * _P[4, k] + k6[i] * _P[5, k] + k7[i] * _P[6, k])
+            _dense_coefficients(k1, k3, k4, k5, k6, k7, Q)
             while i_eval < n_eval and t_eval[i_eval] <= t_new:
                 if t_eval[i_eval] == t_new:
                     for i in range(n_all):
@@ -358,13 +418,23 @@ def _dopri_kernel(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period
     return h, i_eval
 
 
-_KERNEL_SIGNATURE = types.Tuple((types.float64, types.int64))(
+_KERNEL_ARGS = (
     RHS_TYPE, JAC_TYPE, types.int64, types.float64, types.float64, types.float64[::1],
     types.float64[::1], types.float64, types.float64, types.float64, types.float64, types.float64,
     types.float64[::1], types.float64[::1], types.float64[::1], types.float64[:, ::1], types.int64,
     types.int64[::1])
-#: compiled kernel (signature fixed so that it is cached on disk for every right-hand side)
-dopri_kernel = numba.njit(_KERNEL_SIGNATURE, cache=True, error_model="numpy")(_dopri_kernel)
+_CORE_SIGNATURE = types.Tuple((types.float64, types.int64))(
+    *_KERNEL_ARGS, RHS_TYPE, types.int64, types.int64)
+#: kernel with switching functions ``g`` (``n_g`` of them) and ``n_err`` error components
+dopri_core = numba.njit(_CORE_SIGNATURE, cache=True, error_model="numpy")(_dopri_core)
+
+
+def dopri_kernel(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period, sw_phases,
+                 sw_times, t_eval, y_eval, i_eval, stats):
+    """:data:`dopri_core` from Python without switching functions, every component in the
+    error norm (the former kernel's call)."""
+    return dopri_core(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period, sw_phases,
+                      sw_times, t_eval, y_eval, i_eval, stats, no_events, 0, 0)
 
 
 # --------------------------------------------------------------------------------------------
@@ -388,28 +458,12 @@ class Solution:
     message: str
     backend: str
     wall_time_s: float = field(default=0.0)
+    #: rejected steps retried up to a located kink (``events``; counted apart from ``nrejected``)
+    ncuts: int = 0
 
     @property
     def success(self) -> bool:
         return self.status == 0
-
-
-def switch_instants(t0, t1, switch_period=0.0, switch_phases=(), switch_times=()):
-    """All switching instants strictly inside ``(t0, t1)``, sorted.
-
-    ``switch_period`` T > 0 with ``switch_phases`` φ_k ∈ [0, 1) gives the instants (n + φ_k) T;
-    ``switch_times`` are extra absolute instants.
-    """
-    out = [np.asarray(switch_times, dtype=float).ravel()]
-    phases = np.asarray(switch_phases, dtype=float).ravel()
-    if switch_period > 0 and phases.size:
-        n0 = int(np.floor(t0 / switch_period)) - 1
-        n1 = int(np.ceil(t1 / switch_period)) + 1
-        cyc = np.arange(n0, n1 + 1)
-        out.append(((cyc[:, None] + phases[None, :]) * switch_period).ravel())
-    ts = np.unique(np.concatenate(out))
-    tol = 64 * np.finfo(float).eps * np.maximum(1.0, np.abs(ts))
-    return ts[(ts > t0 + tol) & (ts < t1 - tol)]
 
 
 def _prepare_switches(switch_period, switch_phases, switch_times):
@@ -421,8 +475,10 @@ def _prepare_switches(switch_period, switch_phases, switch_times):
 
 def integrate(f, y0, t_span, p=None, *, t_eval=None, rtol=1e-6, atol=1e-9, jac=None,
               switch_period=0.0, switch_phases=(), switch_times=(), backend="numba",
-              first_step=None, max_step=np.inf, max_steps=50_000_000):
-    """Integrate ``y' = f(t, y; p)`` with Dormand–Prince 5(4) and exact stops at switching instants.
+              first_step=None, max_step=np.inf, max_steps=50_000_000, events=None, n_events=0,
+              method="rk45"):
+    """Integrate ``y' = f(t, y; p)`` with Dormand–Prince 5(4) (or 8(5,3)) and exact stops at
+    switching instants.
 
     Parameters
     ----------
@@ -436,6 +492,13 @@ def integrate(f, y0, t_span, p=None, *, t_eval=None, rtol=1e-6, atol=1e-9, jac=N
     jac : optional Jacobian (unused by the explicit method, accepted for a uniform call).
     switch_period, switch_phases : instants (n + φ_k)·T where the vector field may jump in time.
     switch_times : extra absolute switching instants.
+    events : optional numba function ``g(t, y, p, out)`` (:data:`RHS_SIGNATURE`) writing
+        ``n_events`` switching functions whose zeros are kinks of the vector field in the state
+        (e.g. a backlash boundary). A rejected step across which one changes sign is retried up
+        to just past its root; accuracy stays with the error test (numba backend only).
+    method : ``"rk45"`` (Dormand–Prince 5(4), scipy's RK45 step for step) or ``"dop853"``
+        (Dormand–Prince 8(5,3), :mod:`planetherm.dynamics.dop853`; scipy's DOP853 with the
+        scipy backend).
     backend : ``"numba"`` (compiled kernel) or ``"scipy"`` (:func:`scipy.integrate.solve_ivp`,
         ``method="RK45"``, restarted on every smooth piece between switching instants).
 
@@ -460,54 +523,21 @@ def integrate(f, y0, t_span, p=None, *, t_eval=None, rtol=1e-6, atol=1e-9, jac=N
     if backend == "numba":
         fc, jc = _as_rhs(f), _as_jac(jac)
         y_eval = np.zeros((te.size, y.size))
-        stats = np.array([0, 0, 0, 0, int(max_steps)], dtype=np.int64)
+        stats = np.array([0, 0, 0, 0, int(max_steps), 0], dtype=np.int64)
         h0 = -1.0 if first_step is None else float(first_step)
-        dopri_kernel(fc, jc, 0, t0, t1, y, p, float(rtol), float(atol), h0, float(max_step),
-                     sw_period, sw_phases, sw_times, te, y_eval, 0, stats)
+        ev, n_ev = _as_events(events, n_events)
+        core = dopri_core
+        if method_code(method) == 1:
+            from .dop853 import dop853_core as core
+        core(fc, jc, 0, t0, t1, y, p, float(rtol), float(atol), h0, float(max_step),
+             sw_period, sw_phases, sw_times, te, y_eval, 0, stats, ev, n_ev, 0)
         status = int(stats[3])
         return Solution(te, y_eval, y, int(stats[0]), int(stats[1]), int(stats[2]), status,
-                        _MESSAGES[status], "numba", time.perf_counter() - start)
+                        _MESSAGES[status], "numba", time.perf_counter() - start, int(stats[5]))
     if backend == "scipy":
-        return _integrate_scipy(f, y, t0, t1, p, te, rtol, atol, sw_period, sw_phases, sw_times,
-                                max_step, start)
+        from .scipy_backend import integrate_scipy
+
+        return integrate_scipy(f, y, t0, t1, p, te, rtol, atol, sw_period, sw_phases, sw_times,
+                               max_step, start, {0: "RK45", 1: "DOP853"}[method_code(method)])
     from planetherm.errors import InputError
     raise InputError("backend", backend, "'numba' or 'scipy'")
-
-
-def _integrate_scipy(f, y, t0, t1, p, te, rtol, atol, sw_period, sw_phases, sw_times, max_step,
-                     start):
-    """Reference backend: solve_ivp(RK45) on each smooth piece, f evaluated inside the piece."""
-    import time
-
-    from scipy.integrate import solve_ivp
-
-    edges = np.concatenate(([t0], switch_instants(t0, t1, sw_period, sw_phases, sw_times), [t1]))
-    y_eval = np.zeros((te.size, y.size))
-    nfev = nacc = 0
-    status = 0
-    buf = np.zeros(y.size)
-    for a, b in zip(edges[:-1], edges[1:]):
-        tau_a = 64 * np.finfo(float).eps * max(1.0, abs(a))
-        tau_b = 64 * np.finfo(float).eps * max(1.0, abs(b))
-        lo, hi = a + tau_a, b - tau_b
-
-        def fun(t, yy, lo=lo, hi=hi):
-            out = np.empty_like(buf)
-            f(min(max(t, lo), hi), np.ascontiguousarray(yy), p, out)
-            return out
-
-        sel = (te >= a) & (te <= b) if a == t0 else (te > a) & (te <= b)
-        ts = te[sel]
-        seg_t = ts if (ts.size and ts[-1] == b) else np.append(ts, b)
-        res = solve_ivp(fun, (a, b), y, method="RK45", rtol=rtol, atol=atol, t_eval=seg_t,
-                        max_step=max_step)
-        nfev += res.nfev
-        nacc += res.t.size
-        if res.status != 0:
-            status = 3
-            break
-        if ts.size:
-            y_eval[sel] = res.y[:, :ts.size].T
-        y = res.y[:, -1].copy()
-    return Solution(te, y_eval, y, int(nfev), int(nacc), 0, status, _MESSAGES[status], "scipy",
-                    time.perf_counter() - start)

@@ -12,7 +12,8 @@ import numpy as np
 from .analysis import classify_motion, impact_state, spectrum
 from .lyapunov import periodic_run
 from .model import (mesh_quantities, pack_parameters, planetary_jacobian, planetary_rhs,
-                    planetary_tangent, state_labels, static_state, switch_phases)
+                    planetary_switching, planetary_tangent, state_labels, static_state,
+                    switch_phases)
 from .parameters import PlanetaryParameters
 
 __all__ = ["ForcedSystem", "planetary_system", "steady_response", "SteadyResponse"]
@@ -35,15 +36,22 @@ class ForcedSystem:
     #: optional fused ``[f, J v]`` right-hand side of the doubled state (see
     #: :func:`~planetherm.dynamics.lyapunov.periodic_run`); used by the variational LLE
     variational_rhs: object = None
+    #: optional switching functions ``g(t, y, p, out)`` of the kinks of the vector field in the
+    #: state, ``n_events`` of them (see :func:`~planetherm.dynamics.integrator.integrate`): they
+    #: only steer the step size
+    events: object = None
+    n_events: int = 0
 
 
 def planetary_system(params: PlanetaryParameters) -> ForcedSystem:
     """The dimensionless planetary model of :mod:`planetherm.dynamics.model` as a forced system
-    (period = mesh period 2π/Ω, initial state = static equilibrium)."""
+    (period = mesh period 2π/Ω, initial state = static equilibrium; the backlash boundaries
+    as switching functions, 4 per planet)."""
     p = pack_parameters(params)
     return ForcedSystem(planetary_rhs, planetary_jacobian, p, params.mesh_period,
                         switch_phases(params), static_state(params, p),
-                        state_labels(params.n_planets), params, planetary_tangent)
+                        state_labels(params.n_planets), params, planetary_tangent,
+                        planetary_switching, 4 * params.n_planets)
 
 
 @dataclass
@@ -51,7 +59,8 @@ class SteadyResponse:
     """Steady response over the recorded periods: Poincaré ``strobe`` points (K, n), ``dense``
     samples (K·m, n) at ``t_dense``, ``lle`` (per unit of dimensionless time and ``lle_per_period``),
     ``motion`` (:class:`~planetherm.dynamics.analysis.MotionClass`), ``impacts`` per mesh
-    (planetary systems: dict mesh → list of ImpactState per planet), ``y_final``, counters."""
+    (planetary systems: dict mesh → list of ImpactState per planet), ``y_final``, counters
+    (f-evaluations, accepted and rejected steps over all periods)."""
 
     strobe: np.ndarray
     t_strobe: np.ndarray
@@ -64,6 +73,8 @@ class SteadyResponse:
     y_final: np.ndarray = None
     nfev: int = 0
     status: int = 0
+    naccepted: int = 0
+    nrejected: int = 0
 
     def spectrum(self, component=0):
         return spectrum(self.t_dense, self.dense[:, component])
@@ -71,11 +82,13 @@ class SteadyResponse:
 
 def steady_response(system: ForcedSystem, *, n_transient=500, n_record=200, y0=None,
                     lyapunov="auto", n_dense=32, rtol=1e-6, atol=1e-9, n_max=64, tol=1e-4,
-                    n_align=None) -> SteadyResponse:
+                    n_align=None, method="rk45") -> SteadyResponse:
     """Transient of ``n_transient`` forcing periods, then ``n_record`` recorded periods with
     stroboscopic points, ``n_dense`` samples per period, the LLE (``lyapunov``: "auto",
     "variational", "benettin" or None; the tangent vector is aligned over the last ``n_align``
-    transient periods, default min(100, n_transient//2)) and the motion class."""
+    transient periods, default min(100, n_transient//2)) and the motion class. ``method``: the
+    integrator (``"rk45"`` or ``"dop853"``, see :func:`~planetherm.dynamics.integrator.integrate`);
+    the system's ``events`` steer its steps."""
     if lyapunov == "auto":
         lyapunov = "variational" if system.jac is not None else "benettin"
     n_align = min(100, n_transient // 2) if n_align is None else n_align
@@ -86,7 +99,8 @@ def steady_response(system: ForcedSystem, *, n_transient=500, n_record=200, y0=N
                        variational_rhs=(system.variational_rhs if lyapunov == "variational"
                                         else None),
                        rtol=rtol, atol=atol, switch_period=system.period,
-                       switch_phases=system.switch_phases)
+                       switch_phases=system.switch_phases, events=system.events,
+                       n_events=system.n_events, method=method)
     lle_pp = run.lle * system.period
     motion = classify_motion(run.strobe, None if lyapunov is None else run.lle, n_max=n_max,
                              tol=tol, period=system.period)
@@ -94,7 +108,8 @@ def steady_response(system: ForcedSystem, *, n_transient=500, n_record=200, y0=N
     if isinstance(system.params, PlanetaryParameters) and n_dense > 0:
         impacts = planetary_impacts(system, run.t_dense, run.dense)
     return SteadyResponse(run.strobe, run.t_strobe, run.dense, run.t_dense, run.lle, lle_pp,
-                          motion, impacts, run.y_final, run.nfev, run.status)
+                          motion, impacts, run.y_final, run.nfev, run.status, run.naccepted,
+                          run.nrejected)
 
 
 TANGENTIAL_BAND = 0.02  # grazing band of the impact states, in units of the characteristic length b_c

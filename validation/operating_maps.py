@@ -19,7 +19,7 @@ from planetherm.case import OperatingPoint, rpm_to_rad_per_s
 from planetherm.dynamics import operating_map
 from planetherm.dynamics.operating_map import PlanetaryOperatingFactory
 from planetherm.errors import InputError
-from planetherm.validation.dynamics_stage import READINGS, ThermalSweepFactory, thermal_tables
+from planetherm.validation.dynamics_stage import DYNAMICS_VERSION, READINGS, ThermalSweepFactory, thermal_tables
 from planetherm.validation.thermal_sweep import ThermalSweep
 
 __all__ = ["ThermalMapFactory", "thermal_grid", "run_operating_maps", "THERMAL_GRID_SPEEDS_RPM"]
@@ -94,7 +94,8 @@ def run_operating_maps(case, base, speeds_rpm, torques_n_m, thermal_points, outd
     maps = {}
     for name, fac in factories.items():
         key = cache.key("operating_map", {"factory": repr(fac), "speeds": speeds, "torques": torques_n_m,
-                                          "n_transient": n_transient, "n_record": n_record})
+                                          "n_transient": n_transient, "n_record": n_record},
+                        version=DYNAMICS_VERSION)  # a new integrator's maps are not the old ones
         ckdir = Path(cache.root) / "maps" / key[:24]
         with progress(total=speeds.size * len(torques_n_m), desc=f"operating map, {name}", unit="cell") as bar:
             m = operating_map(fac, speeds, torques_n_m, executor="dask" if scheduler else "process",
