@@ -42,7 +42,8 @@ FLANK_TITLES = {("sun", "drive_flank"): "sun (planet side)",
                 ("planet", "coast_flank"): "planet, ring-side flank",
                 ("ring", "drive_flank"): "ring (analytic: the study's free ring)"}
 
-HEADERS = ["flank", ("FE max", "µm"), ("analytic max", "µm"), ("max |difference|", "µm"),
+# "largest": the signed value of largest magnitude (the ring's flank moves away from its mate, < 0)
+HEADERS = ["flank", ("FE largest", "µm"), ("analytic largest", "µm"), ("max |difference|", "µm"),
            ("mean |difference|", "µm"), ("max relative difference", "%"), ("mean relative difference", "%"),
            "both rise root → tip", "analytic ≥ FE"]
 
@@ -61,6 +62,11 @@ def _flank(res, g, name):
     return res.gears[g].loaded_flanks[name]
 
 
+def largest_magnitude(v) -> float:
+    """The signed entry of largest magnitude."""
+    return float(v[np.argmax(np.abs(v))])
+
+
 def deformation_rows(res) -> list[list]:
     """One table row per loaded flank of a :class:`ChainResult`: FE vs analytic flank-normal
     thermal displacement."""
@@ -71,14 +77,15 @@ def deformation_rows(res) -> list[list]:
         diff = an - fe
         scale = np.max(np.abs(fe))
         rise = bool(np.all(np.diff(fe) >= -1e-3 * scale) and np.all(np.diff(an) >= -1e-3 * scale))
-        rows.append([FLANK_TITLES[(g, name)], fe.max() * 1e6, an.max() * 1e6, np.max(np.abs(diff)) * 1e6,
+        rows.append([FLANK_TITLES[(g, name)], largest_magnitude(fe) * 1e6, largest_magnitude(an) * 1e6,
+                     np.max(np.abs(diff)) * 1e6,
                      np.mean(np.abs(diff)) * 1e6, 100 * np.max(np.abs(diff)) / scale,
                      100 * np.mean(np.abs(diff)) / scale, "yes" if rise else "no",
                      "yes" if np.all(diff >= 0) else f"no ({100 * np.mean(diff >= 0):.0f} % of points)"])
         if g == "ring":
             an_fixed = _root_to_tip(g, fl.radius_m, fl.analytic_held_normal_displacement_m)[1]
             d2 = an_fixed - fe
-            rows.append(["ring (analytic: held by the housing)", fe.max() * 1e6, an_fixed.max() * 1e6,
+            rows.append(["ring (analytic: held by the housing)", largest_magnitude(fe) * 1e6, largest_magnitude(an_fixed) * 1e6,
                          np.max(np.abs(d2)) * 1e6, np.mean(np.abs(d2)) * 1e6,
                          100 * np.max(np.abs(d2)) / scale, 100 * np.mean(np.abs(d2)) / scale, "–",
                          "yes" if np.all(d2 >= 0) else f"no ({100 * np.mean(d2 >= 0):.0f} % of points)"])
@@ -254,7 +261,7 @@ def run_compare(case, outdir: Path, size_factor: float = 1.0, cache_dir=None, fu
     rep.text(*docstring_paragraphs(__doc__.split("\n\n", 1)[1]))
     rep.section("Differences")
     rep.table(HEADERS, deformation_rows(res),
-              caption="Flank-normal thermal displacement (toward the mate), FE vs analytic; relative to the FE maximum")
+              caption="Flank-normal thermal displacement (toward the mate), FE vs analytic; relative to the largest |FE|")
     rep.figure(png, "Thermal deformation along the loaded flanks, root → tip (the study's Fig. 7 is the ring panel)",
                svg_path=png.with_suffix(".svg"))
     if whole is not None:

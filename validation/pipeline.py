@@ -174,7 +174,7 @@ def _run(case, outdir, prof, scheduler, workers, case_path, t_start) -> Path:
         if prof.plane_vs_3d and prof.model == "plane":
             from planetherm.validation.plane_vs_3d import plane_vs_3d_statement, reference_operating_point
 
-            with stage("plane against 3D at the reference point", log):
+            with stage("plane against 3D, reference point", log):
                 p3d = plane_vs_3d_statement(case, reference_operating_point(case, speed_sweep), cache,
                                             *prof.plane_vs_3d)
         with stage("figures and report", log):  # inside: the report's models warn once, too
@@ -183,7 +183,7 @@ def _run(case, outdir, prof, scheduler, workers, case_path, t_start) -> Path:
             report = write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir, elapsed, sensitivity=sens,
                                   maps=maps, model_warnings=validity.messages(), field_figures=field_figs,
                                   plane_vs_3d=p3d)
-    summary = summary_lines(case, speed_sweep, torque_sweep, dyn, outdir, validity.messages())
+    summary = summary_lines(case, speed_sweep, torque_sweep, dyn, outdir, validity.messages(), p3d)
     write_atomic(outdir / "data" / "run.json", json.dumps(
         {"profile": asdict(prof), "elapsed_s": time.perf_counter() - t_start, "report": report.name,
          "model_warnings": validity.messages(), "summary": summary}, indent=2) + "\n")

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from planetherm.validation.compare import MODEL_TITLES, _flanks, d1_results, model_results
+from planetherm.validation.compare import MODEL_TITLES, _flanks, d1_results, largest_magnitude, model_results
 
 __all__ = ["FlankError", "GearTemperature", "PlaneVs3D", "plane_vs_3d_statement", "add_section",
            "reference_operating_point", "statement_from_results", "SIZE_FACTOR", "LAYERS"]
@@ -94,11 +94,6 @@ def _rel(a, ref):
     return 100 * float(np.max(np.abs(d))) / scale, 100 * float(np.sqrt(np.mean(d ** 2))) / scale
 
 
-def _extreme(v):
-    v = np.asarray(v)
-    return float(v[np.argmax(np.abs(v))])
-
-
 def _chain_differences(stress, solid):
     """Largest |plane − 3D| of the chain's backlash change and coupled stiffness, in % of 3D."""
     out = {}
@@ -119,9 +114,9 @@ def statement_from_results(stress, strain, solid, op, t_oil_k, size_factor, laye
         ref = s3.fe_normal_displacement_m
         s_max, s_rms = _rel(a.fe_normal_displacement_m, ref)
         p_max, p_rms = _rel(p.fe_normal_displacement_m, ref)
-        flanks.append(FlankError(g, name, MODEL_TITLES[(g, name)], _extreme(a.fe_normal_displacement_m),
-                                 _extreme(p.fe_normal_displacement_m), _extreme(ref),
-                                 _extreme(s3.fe_mid_plane_normal_displacement_m), s_max, s_rms, p_max, p_rms))
+        flanks.append(FlankError(g, name, MODEL_TITLES[(g, name)], largest_magnitude(a.fe_normal_displacement_m),
+                                 largest_magnitude(p.fe_normal_displacement_m), largest_magnitude(ref),
+                                 largest_magnitude(s3.fe_mid_plane_normal_displacement_m), s_max, s_rms, p_max, p_rms))
     gears = ("sun", "planet", "ring")
     temps = tuple(GearTemperature(g, stress.gears[g].flank_mean_temperature_k - t_oil_k,
                                   solid.gears[g].flank_mean_temperature_k - t_oil_k) for g in gears)

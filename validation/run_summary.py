@@ -13,8 +13,10 @@ __all__ = ["summary_lines"]
 ZERO_C = 273.15
 
 
-def summary_lines(case, speed_sweep, torque_sweep, dyn, outdir, model_warnings=()) -> list[str]:
-    """Lines of plain text: temperatures, backlash change, stiffness, dynamics regimes, outputs."""
+def summary_lines(case, speed_sweep, torque_sweep, dyn, outdir, model_warnings=(), plane_vs_3d=None) -> list[str]:
+    """Lines of plain text: temperatures, backlash change, stiffness, the plane model's error against
+    3D (``plane_vs_3d``, a :class:`~planetherm.validation.plane_vs_3d.PlaneVs3D`), dynamics regimes,
+    outputs."""
     from planetherm.validation.regimes import regime_intervals
 
     sw = case.sweeps
@@ -34,6 +36,10 @@ def summary_lines(case, speed_sweep, torque_sweep, dyn, outdir, model_warnings=(
         k0, kc = ref.meshes[mesh].stiffness_cold_n_per_m, ref.meshes[mesh].stiffness_coupled_n_per_m
         lines.append(f"  {name:12s} max |dj| {dj:6.2f} µm ({dj_top:.2f}); k_m cold {k0 * 1e-6:6.1f} N/µm, "
                      f"coupled k_c {kc * 1e-6:6.1f} N/µm ({100 * (kc / k0 - 1):+.1f} %)")
+    if plane_vs_3d is not None:
+        worst = max(plane_vs_3d.flanks, key=lambda f: f.stress_max_pct)
+        lines.append(f"  plane stress against 3D: flank displacement off by at most {worst.stress_max_pct:.2f} % "
+                     f"({worst.title}); D1 {plane_vs_3d.d1_plane.verdict} (plane), {plane_vs_3d.d1_3d.verdict} (3D)")
     for label in ("original", "study", "backlash", "physical"):
         res = dyn.results.get(f"omega_{label}")
         if res is None:

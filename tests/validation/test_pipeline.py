@@ -304,3 +304,13 @@ def test_report_states_the_plane_model_against_3d(quick_run):
     html = (quick_run / "report.html").read_text()
     assert "Plane model against 3D at the reference point" in html
     assert "D1 judged against" in html and "3D sector chain" in html
+    # and the printed summary states its largest error, the one of the report's flank table
+    import re
+
+    summary = json.loads((quick_run / "data" / "run.json").read_text())["summary"]
+    line = next(x for x in summary if "plane stress against 3D" in x)
+    stated = float(re.search(r"at most ([0-9.]+) %", line).group(1))
+    table = html[html.index("Plane model against 3D"):]
+    cells = re.findall(r"<tr><td>[^<]*</td><td[^>]*>[^<]*</td><td[^>]*>[^<]*</td><td[^>]*>[^<]*</td>"
+                       r"<td[^>]*>[^<]*</td><td[^>]*>([^<]*)</td>", table[:table.index("</table>")])
+    assert cells and stated == pytest.approx(max(float(c.replace("−", "-")) for c in cells), abs=0.006)

@@ -145,3 +145,20 @@ def test_sector_chain_equals_the_whole_gear_chain(case, result):
     worst = max(rows, key=lambda r: r[3])
     assert worst[3] <= 1e-6, worst
     assert res.iterations == result.iterations
+
+
+def test_deformation_table_quotes_the_signed_value_of_largest_magnitude(result):
+    # The ring's flank moves away from its mate (negative along the whole flank): the table's
+    # "FE largest" must be the most negative value (a signed max would quote the smallest
+    # magnitude); sun and planet are positive, where it is the maximum. Reference: min/max of the
+    # result's own arrays, taken here directly.
+    from planetherm.validation.compare import FLANK_TITLES, deformation_rows
+
+    rows = {r[0]: r for r in deformation_rows(result)}
+    ring = result.gears["ring"].loaded_flanks["drive_flank"]
+    assert np.all(ring.fe_normal_displacement_m < 0)
+    assert rows[FLANK_TITLES[("ring", "drive_flank")]][1] == pytest.approx(ring.fe_normal_displacement_m.min() * 1e6)
+    assert rows["ring (analytic: held by the housing)"][2] == pytest.approx(
+        ring.analytic_held_normal_displacement_m.min() * 1e6)
+    sun = result.gears["sun"].loaded_flanks["drive_flank"]
+    assert rows[FLANK_TITLES[("sun", "drive_flank")]][1] == pytest.approx(sun.fe_normal_displacement_m.max() * 1e6)
