@@ -310,7 +310,8 @@ def test_report_states_the_plane_model_against_3d(quick_run):
     summary = json.loads((quick_run / "data" / "run.json").read_text())["summary"]
     line = next(x for x in summary if "plane stress against 3D" in x)
     stated = float(re.search(r"at most ([0-9.]+) %", line).group(1))
-    table = html[html.index("Plane model against 3D"):]
-    cells = re.findall(r"<tr><td>[^<]*</td><td[^>]*>[^<]*</td><td[^>]*>[^<]*</td><td[^>]*>[^<]*</td>"
-                       r"<td[^>]*>[^<]*</td><td[^>]*>([^<]*)</td>", table[:table.index("</table>")])
+    table = html[html.index('<h2 id="plane-model-against-3d'):]
+    table = table[table.index("<tbody>"):table.index("</table>")]
+    rows = [re.findall(r"<td[^>]*>([^<]*)</td>", r) for r in re.findall(r"<tr>(.*?)</tr>", table)]
+    cells = [r[5] for r in rows]  # column "plane stress max (%)"
     assert cells and stated == pytest.approx(max(float(c.replace("−", "-")) for c in cells), abs=0.006)
