@@ -18,7 +18,8 @@ def positive(field: str, value, hint: str = ""):
     a = as_array(value)
     if a.size == 0 or not np.all(np.isfinite(a)) or np.any(a <= 0):
         bad = a if a.ndim == 0 else a[~(np.isfinite(a) & (a > 0))][:1]
-        raise InputError(field, float(bad) if bad.size == 1 else value, "> 0 (finite)", hint)
+        # reshape: NumPy 2 refuses float() of a one-element 1-D array (a TypeError, not this error)
+        raise InputError(field, float(bad.reshape(())) if bad.size == 1 else value, "> 0 (finite)", hint)
     return a
 
 
@@ -27,7 +28,7 @@ def nonnegative(field: str, value, hint: str = ""):
     a = as_array(value)
     if a.size == 0 or not np.all(np.isfinite(a)) or np.any(a < 0):
         bad = a if a.ndim == 0 else a[~(np.isfinite(a) & (a >= 0))][:1]
-        raise InputError(field, float(bad) if bad.size == 1 else value, ">= 0 (finite)", hint)
+        raise InputError(field, float(bad.reshape(())) if bad.size == 1 else value, ">= 0 (finite)", hint)
     return a
 
 
