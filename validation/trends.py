@@ -58,7 +58,10 @@ def fit_linear(x, y) -> Fit:
     b, a = np.polyfit(x, y, 1)
     res = y - (a + b * x)
     ss_res, ss_tot = float(res @ res), float(((y - y.mean()) ** 2).sum())
-    r2 = 1.0 - ss_res / ss_tot if ss_tot > 0 else (1.0 if ss_res <= 1e-30 else 0.0)
+    # constant data: exact when the residuals are round-off of the data's own size (an absolute
+    # 1e-30 called a constant 5.0 inexact: its residuals are ~1e-15)
+    exact = ss_res <= y.size * (1e-12 * max(1.0, float(np.max(np.abs(y))))) ** 2
+    r2 = 1.0 - ss_res / ss_tot if ss_tot > 0 else (1.0 if exact else 0.0)
     return Fit(float(a), float(b), float(r2))
 
 
