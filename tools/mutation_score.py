@@ -69,15 +69,18 @@ def run(packages, sessions: Path) -> None:
             subprocess.run(cmd, cwd=ROOT, check=True)
 
 
-def recheck(package: str, sessions: Path, command: str, timeout: float) -> None:
-    """Run a session's survivors again against ``command``; record the kills in the session."""
+def recheck(package: str, sessions: Path, command: str, timeout: float, equivalent_too: bool = False) -> None:
+    """Run a session's survivors again against ``command``; record the kills in the session.
+
+    Survivors listed in ``equivalent.toml`` are left out unless ``equivalent_too``."""
     from cosmic_ray.mutating import mutate_and_test
     from cosmic_ray.work_db import use_db
     from cosmic_ray.work_item import TestOutcome, WorkResult
 
     with use_db(str(_session(sessions, package))) as db:
+        equivalent = {} if equivalent_too else _equivalents()
         survivors = [(item, result) for item, result in db.completed_work_items
-                     if result.test_outcome == TestOutcome.SURVIVED]
+                     if result.test_outcome == TestOutcome.SURVIVED and _key(item.mutations[0]) not in equivalent]
         for item, result in survivors:
             new = mutate_and_test(item.mutations, command, timeout)
             verdict = new.test_outcome.value if new.test_outcome else new.worker_outcome.value
@@ -152,6 +155,7 @@ def main(argv=None) -> int:
     p.add_argument("package")
     p.add_argument("--command", help="test command (default: the package's own, from its config)")
     p.add_argument("--timeout", type=float, help="seconds per mutant (default: the config's)")
+    p.add_argument("--equivalent-too", action="store_true", help="recheck the survivors judged equivalent as well")
     p = sub.add_parser("report")
     p.add_argument("packages", nargs="*", default=list(PACKAGES))
     p.add_argument("--json", type=Path)
@@ -162,7 +166,8 @@ def main(argv=None) -> int:
         run(a.packages, a.sessions)
     elif a.cmd == "recheck":
         cfg = tomllib.loads((CONFIGS / f"{a.package}.toml").read_text())["cosmic-ray"]
-        recheck(a.package, a.sessions, a.command or cfg["test-command"], a.timeout or float(cfg["timeout"]))
+        recheck(a.package, a.sessions, a.command or cfg["test-command"], a.timeout or float(cfg["timeout"]),
+                a.equivalent_too)
     elif a.cmd == "report":
         report(a.packages, a.sessions, a.json)
     else:

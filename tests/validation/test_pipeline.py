@@ -92,7 +92,8 @@ def test_meshstudy_report(tmp_path):
     assert main(["meshstudy", "--size-factors", "4,3,2.2", "-o", str(tmp_path)]) == 0
     html = tmp_path / "meshstudy.html"
     text = html.read_text()
-    # the Celik et al. (2008) Table 1 layout, one row per key output
+    # the Celik et al. (2008) Table 1 layout, one row per key output; the study's numbers are
+    # checked against a manufactured sequence of known order in tests/validation/test_meshstudy.py
     from planetherm.validation.meshstudy import KEY_OUTPUTS
 
     assert "GCI_fine^21 (%)" in text and "asymptotic ratio" in text
