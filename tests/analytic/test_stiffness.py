@@ -29,14 +29,45 @@ def test_iso_6336_1_reference_pairs(case):
         iso_mesh_stiffness(24, 36, 1.65, 0.03).single * 0.5 ** 0.25)
 
 
+def iso_band_for_a_theoretical_model(z_1, z_2, internal, contact_ratio, face_width_m, dedendum_coef):
+    """(lower, upper) N/m within which a theoretical elastic model's mean mesh stiffness must lie.
+
+    Derived from ISO 6336-1:2006 §9.3 (method B), not chosen: c_γα b = c'_th C_M C_R C_B
+    (0.75 ε_α + 0.25) b, where C_M = 0.8 is the standard's correction from the theoretical values
+    (Weber/Banaschek elastic theory of solid disc gears, which c'_th = 1/q' fits) to measured ones.
+    The potential-energy model is such a theory (beam + fillet foundation + Hertz, no measured
+    softening), so its mean lies between ISO with C_M = 0.8 (measured) and C_M = 1 (theoretical):
+    a band [1, 1/0.8] = [1, 1.25] × c_γα b, one-sided. For an internal gear ISO sets z_n2 = ∞
+    in q' (its own approximation, §9.3.2.1); taking the ring's C3/z_n2 term with z_n2 = ±|z_2|
+    instead widens the band by the factors q'(∞)/q'(±|z_2|), computed here from Table 9."""
+    c1, c2, c3 = 0.04723, 0.15551, 0.25791   # ISO 6336-1 Table 9, x = 0
+    q = c1 + c2 / z_1 + (0.0 if internal else c3 / z_2)
+    c_b = 1 + 0.5 * (1.2 - dedendum_coef)    # ISO 6336-1 eq. 104, α_n = 20°
+    measured = (1 / q) * 0.8 * c_b * (0.75 * contact_ratio + 0.25) * 1e9 * face_width_m
+    lo, hi = measured, measured / 0.8
+    if internal:
+        lo *= q / (q + c3 / z_2)
+        hi *= q / (q - c3 / z_2)
+    return lo, hi
+
+
 @pytest.mark.parametrize("mesh", ["sun_planet", "planet_ring"])
-def test_pe_mean_stiffness_within_25_percent_of_iso(case, materials, mesh):
-    """PE mean mesh stiffness vs ISO 6336-1 c_γα·b. Measured (reference case): SP 6.09e8 vs 5.71e8 N/m
-    (+6.7 %); PR 7.53e8 vs 7.71e8 N/m (−2.3 %) with the default Sainsot rim foundation."""
+def test_pe_mean_stiffness_between_iso_measured_and_theoretical(case, materials, mesh):
+    """PE mean mesh stiffness within the derived ISO 6336-1 band (iso_band_for_a_theoretical_model).
+    Measured (reference case): SP 6.09e8 N/m against [5.71e8, 7.14e8]; PR 7.53e8 N/m against
+    [7.33e8, 10.2e8] (ISO's z_n2 = ∞ approximation for the ring gives the lower edge)."""
+    from planetherm.geometry import mesh_geometry
+
     cyc = mesh_stiffness_cycle(case.gearset, mesh, materials)
+    g = mesh_geometry(case.gearset, mesh)
+    lo, hi = iso_band_for_a_theoretical_model(g.z_1, g.z_2, g.internal, g.contact_ratio,
+                                              case.gearset.face_width_m, case.gearset.dedendum_coef)
+    print(f"{mesh}: PE mean {cyc.mean_n_per_m:.4e} N/m, derived ISO band [{lo:.4e}, {hi:.4e}] N/m")
+    assert lo <= cyc.mean_n_per_m <= hi
+    # the band's lower edge is ISO's own c_γα·b (hand values of test_iso_6336_1_reference_pairs)
     iso = iso_gearset_stiffness(case.gearset, mesh)
-    print(f"{mesh}: PE mean {cyc.mean_n_per_m:.4e} N/m, ISO c_γα·b {iso.mesh_n_per_m:.4e} N/m")
-    assert cyc.mean_n_per_m == pytest.approx(iso.mesh_n_per_m, rel=0.25)
+    assert (lo if mesh == "sun_planet" else lo * (1 + 0.25791 / g.z_2 / 0.051550)) == pytest.approx(
+        iso.mesh_n_per_m, rel=2e-4)
 
 
 def _tian_closed_form(alpha_1, alpha_2, e, nu, b):
