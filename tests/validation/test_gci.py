@@ -145,3 +145,10 @@ def test_celik_table_rows():
     headers, rows = celik_table({"reattachment length (-)": g})
     assert len(rows) == 1 and len(rows[0]) == len(headers)
     assert rows[0][headers.index("GCI_fine^21 (%)")] == pytest.approx(2.175, abs=1e-3)
+
+
+def test_ratio_above_celiks_minimum_is_not_noted():
+    # Celik et al. (2008) step 2 asks for r > 1.3; r21 = r32 = 2 meets it and must not be flagged
+    h = [1.0, 2.0, 4.0]
+    g = grid_convergence(h, [1 + 0.01 * x ** 2 for x in h])
+    assert not any("below" in n for n in g.notes), g.notes

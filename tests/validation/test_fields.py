@@ -1,0 +1,52 @@
+"""validation/fields.py: the exported nodal fields and their rotation round a sector model.
+
+References from outside the code: the inputs themselves (what must be copied where) and the
+tensor transformation σ' = R σ Rᵀ, u' = R u done here with numpy matrix products.
+"""
+from types import SimpleNamespace
+
+import numpy as np
+
+from planetherm.validation import fields
+
+
+def _solutions(n=4, seed=3):
+    rng = np.random.default_rng(seed)
+    u = rng.normal(size=(2, n)) * 1e-5
+    stress = {k: rng.normal(size=n) * 1e8 for k in ("sxx", "syy", "sxy", "szz", "von_mises")}
+    heat = SimpleNamespace(nodal_temperature=350.0 + rng.random(n))
+    elastic = SimpleNamespace(t_ref=293.15, nodal_displacement=u, nodal_stress=lambda: stress)
+    return heat, elastic, u, stress
+
+
+def test_field_arrays_copy_the_solution_components():
+    heat, elastic, u, stress = _solutions()
+    f = fields.field_arrays(heat, elastic)
+    np.testing.assert_allclose(f["displacement_m"], np.column_stack([u[0], u[1], 0 * u[0]]), rtol=1e-6)
+    np.testing.assert_allclose(f["temperature_rise_K"], heat.nodal_temperature - 293.15, rtol=1e-6)
+    for short, name in (("sxx", "stress_xx_Pa"), ("syy", "stress_yy_Pa"), ("sxy", "stress_xy_Pa")):
+        np.testing.assert_allclose(f[name], stress[short], rtol=1e-6)   # float32: 6e-8 relative
+
+
+def test_sector_copies_turn_vectors_and_the_stress_tensor():
+    heat, elastic, u, stress = _solutions()
+    data = fields.field_arrays(heat, elastic)
+    p = np.array([[0.02, 0.001], [0.021, 0.0], [0.02, -0.001], [0.022, 0.0005]])
+    n = 5
+    pts, _, out = fields._whole_gear(p, np.array([[0, 1, 2], [1, 2, 3]]), data, n)
+    m = len(p)
+    for k in range(n):
+        a = 2 * np.pi * k / n
+        r = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+        sl = slice(k * m, (k + 1) * m)
+        np.testing.assert_allclose(pts[sl], p @ r.T, rtol=1e-12)
+        for i in range(m):
+            sig = np.array([[data["stress_xx_Pa"][i], data["stress_xy_Pa"][i]],
+                            [data["stress_xy_Pa"][i], data["stress_yy_Pa"][i]]], dtype=float)
+            rot = r @ sig @ r.T
+            got = [out["stress_xx_Pa"][sl][i], out["stress_xy_Pa"][sl][i], out["stress_yy_Pa"][sl][i]]
+            # float32 storage: 1.2e-7 of the largest component
+            np.testing.assert_allclose(got, [rot[0, 0], rot[0, 1], rot[1, 1]], atol=3e-7 * np.abs(sig).max())
+            uv = r @ data["displacement_m"][i, :2].astype(float)
+            np.testing.assert_allclose(out["displacement_m"][sl][i, :2], uv, atol=3e-7 * np.abs(uv).max())
+        np.testing.assert_array_equal(out["von_mises_stress_Pa"][sl], data["von_mises_stress_Pa"])

@@ -1,0 +1,114 @@
+"""Numbers of the validation layer that the sampled mutation campaign (docs/testing.md) found
+unchecked: plane-vs-3D error, sensitivity table and tornado figure, flank normals, claim numbers.
+Each reference is worked out here by hand from the definition.
+"""
+import math
+
+import numpy as np
+import pytest
+
+import planetherm
+from planetherm.validation import claims as cl
+from planetherm.validation import compare, sensitivity
+from planetherm.validation.thermal_chain import flank_samples
+from planetherm.validation.thermal_sweep import build_meshes
+
+
+def test_plane_vs_3d_error_by_hand():
+    # error = 100 · max|dn_plane − dn_3D| / max|dn_3D| per flank (compare.plane_vs_3d docstring)
+    tags = [f"{g}_{name}" for g, name in compare._flanks()]
+    solid = {f"fe_dn_{t}": np.array([1.0e-6, 2.0e-6, 4.0e-6]) for t in tags}
+    stress = {f"fe_dn_{t}": np.array([1.1e-6, 2.0e-6, 3.8e-6]) for t in tags}   # max diff 0.2e-6
+    strain = {f"fe_dn_{t}": np.array([0.9e-6, 2.3e-6, 4.0e-6]) for t in tags}   # max diff 0.3e-6
+    err = compare.plane_vs_3d(stress, strain, solid)
+    for t in tags:
+        assert err[t]["stress"] == pytest.approx(5.0, rel=1e-12)    # 100 · 0.2/4
+        assert err[t]["strain"] == pytest.approx(7.5, rel=1e-12)    # 100 · 0.3/4
+
+
+def _sensitivity():
+    names = list(sensitivity.OUTPUTS)
+    base = {k: 100.0 + i for i, k in enumerate(names)}
+    up = sensitivity.Variant("friction", "model", "friction", 0.08, "μ 0.08")
+    down = sensitivity.Variant("friction", "model", "friction", 0.03, "μ 0.03")
+    return sensitivity.ReferenceSensitivity(base, ((up, {k: base[k] + 2.5 for k in names}),
+                                                   (down, {k: base[k] - 1.5 for k in names})))
+
+
+def test_sensitivity_rows_are_changes_against_the_base():
+    rows = _sensitivity().rows()
+    assert rows[0][:2] == ["friction", "μ 0.08"] and rows[0][2:] == pytest.approx([2.5] * len(sensitivity.OUTPUTS))
+    assert rows[1][2:] == pytest.approx([-1.5] * len(sensitivity.OUTPUTS))
+
+
+def test_tornado_titles_carry_the_output_unit_and_labels_face_away(tmp_path, monkeypatch):
+    from planetherm.validation import figures
+
+    figs = []
+    monkeypatch.setattr(figures, "save", lambda fig, outdir, stem: figs.append(fig) or tmp_path / f"{stem}.png")
+    sensitivity.tornado_figure(_sensitivity(), tmp_path)
+    axes = [a for a in figs[0].axes if a.get_title()]
+    assert len(axes) == len(sensitivity.OUTPUTS)
+    for ax, (name, (unit, _)) in zip(axes, sensitivity.OUTPUTS.items()):
+        assert ax.get_title().endswith(f" {unit})") and name in ax.get_title()
+        # a bar to the right is labelled on its right, a bar to the left on its left
+        ha = {round(t.get_position()[0], 6): t.get_ha() for t in ax.texts}
+        assert ha == {2.5: "left", -1.5: "right"}
+
+
+def test_flank_normals_are_outward_unit_vectors():
+    # the FE flank-normal displacement is u·n: n must be a unit vector pointing out of the body
+    case = planetherm.load_case()
+    meshes = build_meshes(case.gearset, 3.0, sector=True)
+    flipped = 0
+    for gear, mesh in meshes.items():
+        for b in ("drive_flank", "coast_flank"):
+            mid, n, r = flank_samples(mesh, b)
+            np.testing.assert_allclose(np.hypot(n[0], n[1]), 1.0, rtol=1e-12)
+            # outward: from the adjacent element's centroid towards the facet (by hand here)
+            facets = mesh.boundaries[b]
+            cen = mesh.p[:, mesh.t[:, mesh.f2t[0, facets]]].mean(axis=1)
+            mids = 0.5 * (mesh.p[:, mesh.facets[0, facets]] + mesh.p[:, mesh.facets[1, facets]])
+            order = np.argsort(np.hypot(*mids))
+            assert np.all(np.sum((mids[:, order] - cen[:, order]) * n, axis=0) > 0), (gear, b)
+            assert np.all(np.diff(r) >= 0)
+            flipped += 1
+    assert flipped == 6
+
+
+def test_t2_a_falling_temperature_never_holds():
+    # T2: the temperature rises with speed at a falling rate. A concave but falling curve has
+    # falling secant slopes and still contradicts the claim
+    rpm = np.array([1000.0, 2000.0, 5000.0, 10000.0, 20000.0])
+    r = cl.check_t2(rpm, {"sun_pitch": 400.0 - 1e-7 * rpm ** 2})
+    assert r.verdict == cl.DOES_NOT_HOLD
+    assert r.numbers["sun_pitch_slope_decreasing"] is True
+
+
+def test_k2_relative_change_by_hand():
+    # change_rel = (k_last − k_first)/k_first along the sorted sweep
+    rpm = np.array([1000.0, 5000.0, 10000.0])
+    torque = np.array([100.0, 200.0, 300.0])
+    r = cl.check_k2(rpm, {"SP": np.array([3.0e8, 2.9e8, 2.7e8])}, torque, {"SP": np.array([2.0e8, 2.1e8, 2.4e8])})
+    assert r.numbers["speed_SP_change_rel"] == pytest.approx(-0.1, rel=1e-12)
+    assert r.numbers["torque_SP_change_rel"] == pytest.approx(0.2, rel=1e-12)
+
+
+def test_representative_speed_is_the_middle_of_the_longest_run():
+    from planetherm.validation.dynamics_stage import _representatives
+
+    labels = ["P1"] * 6 + ["P2"] * 4 + ["C"] * 1
+    omega = np.arange(11.0)
+    # runs by hand: P1 on indices 0–5 (middle 2), P2 on 6–9 (middle 7), C on 10 alone
+    assert _representatives(omega, labels, k=3) == [(2.0, "P1"), (7.0, "P2"), (10.0, "C")]
+    assert _representatives(omega, labels, k=2) == [(2.0, "P1"), (7.0, "P2")]
+
+
+def test_line_fit_of_exact_constant_data_has_unit_r2():
+    from planetherm.validation.trends import fit_linear
+
+    # a horizontal line fits constant data exactly: SS_res = 0, R² = 1 by the definition's limit
+    for y in (0.0, 5.0, -3.0e8):
+        fit = fit_linear([1.0, 2.0, 3.0], [y, y, y])
+        assert fit.slope == pytest.approx(0.0, abs=1e-12 * max(1.0, abs(y))) and fit.r2 == 1.0, y
+    assert fit_linear([1.0, 2.0, 3.0], [5.0, 5.0, 5.0 + 1e-6]).r2 < 1.0
