@@ -1,0 +1,67 @@
+"""Planetary model: the static transmission error's sine terms (sampled mutation campaign,
+docs/testing.md). Reference: the trigonometric identity sin 2πx = cos 2π(x − 1/4), so a TE
+b sin 2πhφ at time t is the TE b cos 2πhφ a quarter of its own period earlier (x − 1/4)."""
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from planetherm.dynamics import pack_parameters, planetary_rhs, static_state
+
+from dynamics_helpers import linear_parameters
+
+
+@pytest.mark.parametrize("harmonic", [1, 2])
+def test_sine_te_is_the_cosine_te_a_quarter_period_later(harmonic):
+    base = dataclasses.replace(linear_parameters(), omega=0.9)
+    amp = (0.0,) * (harmonic - 1) + (0.8e-6,)
+    zero = (0.0,) * harmonic
+
+    def packed(cos, sin):
+        sp = dataclasses.replace(base.sun_planet, transmission_error_cos_m=cos, transmission_error_sin_m=sin)
+        rp = dataclasses.replace(base.planet_ring, transmission_error_cos_m=cos, transmission_error_sin_m=sin)
+        return pack_parameters(dataclasses.replace(base, sun_planet=sp, planet_ring=rp))
+
+    p_sin, p_cos = packed(zero, amp), packed(amp, zero)
+    # mesh phase φ = Ω t/(2π): a quarter period of harmonic h is Δt = (2π/Ω)/(4h)
+    dt = 2 * math.pi / p_sin[1] / (4 * harmonic)   # p[1]: the packed mesh frequency
+    rng = np.random.default_rng(7)
+    y = static_state(base) + 0.2 * rng.standard_normal(8)
+    for t in (0.3, 1.7, 5.2):
+        a, b = np.zeros(8), np.zeros(8)
+        planetary_rhs(t - dt, y, p_cos, a)
+        planetary_rhs(t, y, p_sin, b)
+        np.testing.assert_allclose(b, a, rtol=1e-9, atol=1e-12 * np.max(np.abs(a)))
+        c = np.zeros(8)
+        planetary_rhs(t, y, packed(zero, zero), c)
+        assert np.max(np.abs(b - c)) > 1e-3 * np.max(np.abs(c))   # the TE does act
+
+
+def test_mesh_phases_enter_as_time_shifts():
+    """φ_i = Ωt/2π − γ_i on every mesh (parameters.py phase convention): delaying every planet's
+    sun–planet and planet–ring phase by c periods is the same system seen c periods later, so
+    rhs(t; γ) = rhs(t + c T; γ + c) for any state, and it differs from rhs(t; γ + c)."""
+    base = dataclasses.replace(linear_parameters(), omega=0.9)
+    te = dict(transmission_error_cos_m=(0.7e-6,), transmission_error_sin_m=(0.2e-6,))
+    sp = dataclasses.replace(base.sun_planet, **te)
+    rp = dataclasses.replace(base.planet_ring, **te)
+    g_sp, g_pr, c = (0.0, 0.25, 0.6), (0.1, 0.45, 0.8), 0.15
+
+    def packed(shift):
+        return pack_parameters(dataclasses.replace(
+            base, sun_planet=sp, planet_ring=rp,
+            sun_planet_phases=tuple((g + shift) % 1.0 for g in g_sp),
+            planet_ring_phases=tuple((g + shift) % 1.0 for g in g_pr)))
+
+    p0, p1 = packed(0.0), packed(c)
+    period = 2 * math.pi / p0[1]   # p[1]: the packed mesh frequency (cyc = p[1] t/2π in planetary_rhs)
+    rng = np.random.default_rng(11)
+    y = static_state(base) + 0.2 * rng.standard_normal(8)
+    for t in (0.4, 2.3):
+        a, b, d = np.zeros(8), np.zeros(8), np.zeros(8)
+        planetary_rhs(t, y, p0, a)
+        planetary_rhs(t + c * period, y, p1, b)
+        planetary_rhs(t, y, p1, d)
+        np.testing.assert_allclose(b, a, rtol=1e-9, atol=1e-12 * np.max(np.abs(a)))
+        assert np.max(np.abs(d - a)) > 1e-4 * np.max(np.abs(a))   # the phases do act
