@@ -21,7 +21,8 @@ prints, per package, the sample size n, the killed, the survivors and the surviv
 equivalent (``tools/mutation/equivalent.toml``, each with its reason), and the score
 killed / (n − equivalent) with its 95 % Wilson score interval (Wilson 1927, JASA 22:209; the
 interval for a binomial proportion from a simple random sample, which is what the sample filter
-draws). Timeouts count as killed (Cosmic Ray's convention) and are shown apart.
+draws). Timeouts count as killed (Cosmic Ray's convention) and are shown apart; a timeout of a
+mutant that only makes the run slower is listed as equivalent instead.
 """
 from __future__ import annotations
 
@@ -109,15 +110,19 @@ def report(packages, sessions: Path, as_json: Path | None) -> None:
         with use_db(str(_session(sessions, package))) as db:
             done = [(i, r) for i, r in db.completed_work_items if r.worker_outcome != WorkerOutcome.SKIPPED]
             pending = sum(1 for _ in db.pending_work_items)
-        killed = [(i, r) for i, r in done if r.test_outcome == TestOutcome.KILLED]
+        # an equivalent mutant counts neither way, also one "killed" by the timeout only
+        # (same results, only slower)
+        eq = [(i, r) for i, r in done if _key(i.mutations[0]) in equivalent]
+        eq_keys = {_key(i.mutations[0]) for i, _ in eq}
+        killed = [(i, r) for i, r in done if r.test_outcome == TestOutcome.KILLED
+                  and _key(i.mutations[0]) not in eq_keys]
         timeouts = sum(1 for _, r in killed if r.output == "timeout")
         alive = [(i, r) for i, r in done if r.test_outcome == TestOutcome.SURVIVED]
-        other = len(done) - len(killed) - len(alive)   # incompetent, no test, exception
-        eq = [(i, r) for i, r in alive if _key(i.mutations[0]) in equivalent]
-        n_eff = len(killed) + len(alive) - len(eq)
+        other = len(done) - len(killed) - len(alive) - sum(1 for i, r in eq if r.test_outcome != TestOutcome.SURVIVED)
+        n_eff = len(killed) + len(alive) - sum(1 for i, r in alive if _key(i.mutations[0]) in eq_keys)
         lo, hi = wilson_interval(len(killed), n_eff)
         rows.append(dict(package=package, sampled=len(done), pending=pending, killed=len(killed),
-                         timeouts=timeouts, survived=len(alive), equivalent=len(eq), other=other,
+                         timeouts=timeouts, survived=len(alive), equivalent=len(eq), other=other, n_eff=n_eff,
                          score=len(killed) / n_eff if n_eff else float("nan"), ci95=(lo, hi)))
         for i, r in alive:
             k = _key(i.mutations[0])
@@ -133,7 +138,7 @@ def report(packages, sessions: Path, as_json: Path | None) -> None:
               f"[{100 * r['ci95'][0]:.0f}, {100 * r['ci95'][1]:.0f}] %"
               + (f"  ({r['pending']} pending)" if r["pending"] else ""))
     k = sum(r["killed"] for r in rows)
-    n = sum(r["killed"] + r["survived"] - r["equivalent"] for r in rows)
+    n = sum(r["n_eff"] for r in rows)
     lo, hi = wilson_interval(k, n)
     print(f"{'all':11s} {'':4s} {k:6d} {'':5s} {'':5s} {'':5s} {'':5s}  {100 * k / max(n, 1):4.0f} %  "
           f"[{100 * lo:.0f}, {100 * hi:.0f}] %  (pooled, n = {n} non-equivalent)")

@@ -378,8 +378,10 @@ def test_backlash_change_from_the_linearised_formula(cases, chains, point):
 
 @pytest.mark.parametrize("point", ["reference", "second"])
 def test_mesh_stiffness_against_iso_6336_and_its_temperature_scaling(cases, chains, point):
-    # ISO 6336-1 method B by hand: c_γα·b. The potential-energy model is a different method;
-    # the comparison band is that of tests/analytic/test_stiffness.py (25 %, measured 7 %).
+    # ISO 6336-1 method B by hand: c_γα·b. The potential-energy model is a theoretical elastic
+    # model, so its mean lies between ISO with C_M = 0.8 (measured) and C_M = 1 (theoretical),
+    # widened for the ring by ISO's z_n2 = ∞ approximation taken as z_n2 = ±z_ring (the band's
+    # derivation: tests/analytic/test_stiffness.py::iso_band_for_a_theoretical_model).
     # Every compliance of the potential-energy model (bending, shear, axial, fillet, Hertz) is
     # ∝ 1/E, so the hot mean lies between the cold mean scaled by the smallest and the largest
     # E(T_i)/E_0 = 1 − k_E (T_i − T_ref) of the two gears (exact bound).
@@ -390,7 +392,12 @@ def test_mesh_stiffness_against_iso_6336_and_its_temperature_scaling(cases, chai
         eps = (line.s_e - line.s_a) / line.pb
         iso = ref.iso_6336_mesh_stiffness_n_per_m(line.z1, math.inf if line.internal else line.z2, eps,
                                                   gs.face_width_m, gs.dedendum_coef)
-        assert res.mesh(short).stiffness_cold_n_per_m == pytest.approx(iso, rel=0.25)
+        lo, hi = iso, iso / 0.8
+        if line.internal:
+            q = 0.04723 + 0.15551 / line.z1   # ISO 6336-1 Table 9, x = 0, z_n2 = ∞
+            lo, hi = lo * q / (q + 0.25791 / line.z2), hi * q / (q - 0.25791 / line.z2)
+        k_cold = res.mesh(short).stiffness_cold_n_per_m
+        assert lo <= k_cold <= hi, (mesh, lo, k_cold, hi)
         ratios = [1 - mat.youngs_modulus_temp_coef_per_k * (res.gears[g].flank_mean_temperature_k - mat.reference_temperature_k)
                   for g in (line.g1, line.g2)]
         k_ratio = res.mesh(short).stiffness_hot_n_per_m / res.mesh(short).stiffness_cold_n_per_m
@@ -455,3 +462,25 @@ def test_backlash_default_carrier_expansion_is_the_planets():
         expect = sign * 2 * math.sin(aw) * da
         assert np.allclose(bl.linearised_m, expect, rtol=1e-9)
         assert np.allclose(bl.exact_m, expect, rtol=da / a / math.tan(aw) ** 2)
+
+
+@pytest.mark.parametrize("point", ["reference", "second"])
+def test_contact_bulk_temperature_is_the_mean_of_the_two_flanks(cases, chains, point):
+    # Blok (1937): the contact's bulk temperature is the mean of the two surfaces' temperatures at
+    # the contact point and the contact temperature is bulk + flash. The flank profiles are
+    # interpolated here by hand at r1(s), r2(s) of the line of action (chain_reference.Line).
+    case, res = cases[point], chains[point]
+    gs = case.gearset
+    flanks = {"sun_planet": (("sun", "drive_flank"), ("planet", "drive_flank")),
+              "planet_ring": (("planet", "coast_flank"), ("ring", "drive_flank"))}
+    for mesh, short in (("sun_planet", "sp"), ("planet_ring", "pr")):
+        line = ref.Line(gs, mesh, _radii(gs))
+        m = res.mesh(short)
+        s = np.asarray(m.position_m)
+        t = []
+        for (g, f), r in zip(flanks[mesh], (line.r1(s), line.r2(s))):
+            rr, tt = (np.asarray(a) for a in res.gears[g].flank_temperature(f))
+            o = np.argsort(rr)
+            t.append(np.interp(r, rr[o], tt[o]))
+        np.testing.assert_allclose(m.bulk_temperature_k, 0.5 * (t[0] + t[1]), rtol=1e-9)
+        np.testing.assert_allclose(m.contact_temperature_k, m.bulk_temperature_k + m.flash_temperature_k, rtol=1e-12)
