@@ -32,13 +32,13 @@ def _sensitivity():
     up = sensitivity.Variant("friction", "model", "friction", 0.08, "μ 0.08")
     down = sensitivity.Variant("friction", "model", "friction", 0.03, "μ 0.03")
     return sensitivity.ReferenceSensitivity(base, ((up, {k: base[k] + 2.5 for k in names}),
-                                                   (down, {k: base[k] - 1.5 for k in names})))
+                                                   (down, {k: base[k] - 0.5 for k in names})))
 
 
 def test_sensitivity_rows_are_changes_against_the_base():
     rows = _sensitivity().rows()
     assert rows[0][:2] == ["friction", "μ 0.08"] and rows[0][2:] == pytest.approx([2.5] * len(sensitivity.OUTPUTS))
-    assert rows[1][2:] == pytest.approx([-1.5] * len(sensitivity.OUTPUTS))
+    assert rows[1][2:] == pytest.approx([-0.5] * len(sensitivity.OUTPUTS))
 
 
 def test_tornado_titles_carry_the_output_unit_and_labels_face_away(tmp_path, monkeypatch):
@@ -53,7 +53,7 @@ def test_tornado_titles_carry_the_output_unit_and_labels_face_away(tmp_path, mon
         assert ax.get_title().endswith(f" {unit})") and name in ax.get_title()
         # a bar to the right is labelled on its right, a bar to the left on its left
         ha = {round(t.get_position()[0], 6): t.get_ha() for t in ax.texts}
-        assert ha == {2.5: "left", -1.5: "right"}
+        assert ha == {2.5: "left", -0.5: "right"}
 
 
 def test_flank_normals_are_outward_unit_vectors():
