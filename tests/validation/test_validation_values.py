@@ -14,14 +14,26 @@ from planetherm.validation.thermal_chain import flank_samples
 from planetherm.validation.thermal_sweep import build_meshes
 
 
+def _flank_results(values_m):
+    """A chain result holding only what compare.plane_vs_3d reads: every loaded flank's FE
+    flank-normal displacement (m)."""
+    from types import SimpleNamespace
+
+    gears = {}
+    for g, name in compare._flanks():
+        flank = SimpleNamespace(fe_normal_displacement_m=np.asarray(values_m))
+        gears.setdefault(g, SimpleNamespace(loaded_flanks={})).loaded_flanks[name] = flank
+    return SimpleNamespace(gears=gears)
+
+
 def test_plane_vs_3d_error_by_hand():
     # error = 100 · max|dn_plane − dn_3D| / max|dn_3D| per flank (compare.plane_vs_3d docstring)
-    tags = [f"{g}_{name}" for g, name in compare._flanks()]
-    solid = {f"fe_dn_{t}": np.array([1.0e-6, 2.0e-6, 4.0e-6]) for t in tags}
-    stress = {f"fe_dn_{t}": np.array([1.1e-6, 2.0e-6, 3.8e-6]) for t in tags}   # max diff 0.2e-6
-    strain = {f"fe_dn_{t}": np.array([0.9e-6, 2.3e-6, 4.0e-6]) for t in tags}   # max diff 0.3e-6
+    solid = _flank_results([1.0e-6, 2.0e-6, 4.0e-6])
+    stress = _flank_results([1.1e-6, 2.0e-6, 3.8e-6])   # largest difference 0.2e-6
+    strain = _flank_results([0.9e-6, 2.3e-6, 4.0e-6])   # largest difference 0.3e-6
     err = compare.plane_vs_3d(stress, strain, solid)
-    for t in tags:
+    assert len(err) == len(compare._flanks())
+    for t in err:
         assert err[t]["stress"] == pytest.approx(5.0, rel=1e-12)    # 100 · 0.2/4
         assert err[t]["strain"] == pytest.approx(7.5, rel=1e-12)    # 100 · 0.3/4
 
