@@ -110,6 +110,7 @@ def test_bad_case_is_a_clean_error(tmp_path, capsys):
     assert "gearset.z_ring = 95 is invalid" in capsys.readouterr().err
 
 
+@pytest.mark.slow  # 45 s, a whole second quick run; the Dask paths have their own fast tests (tests/dynamics)
 def test_quick_run_on_a_dask_cluster_matches_local_processes(tmp_path, quick_run):
     # the same quick run on a loopback Dask cluster gives the same numbers (reproducibility)
     from dask.distributed import LocalCluster
