@@ -206,6 +206,41 @@ def _eval(f, jac, mode, t, y, p, out, xa, xb, da, db, J):
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
+def _initial_step(f, jac, mode, t, y, p, k1, ytmp, kout, xa, xb, da, db, J, rtol, atol, span,
+                  seg_lo, seg_hi, tau, max_step, error_order, stats):
+    """First step of a method whose error estimate is of order ``error_order``: scipy's
+    select_initial_step (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4); ``k1`` = f(t, y)."""
+    n_all = y.size
+    d0 = 0.0
+    d1 = 0.0
+    for i in range(n_all):
+        sc = atol + abs(y[i]) * rtol
+        d0 += (y[i] / sc) ** 2
+        d1 += (k1[i] / sc) ** 2
+    d0 = np.sqrt(d0 / n_all)
+    d1 = np.sqrt(d1 / n_all)
+    if d0 < 1e-5 or d1 < 1e-5:
+        h0 = 1e-6
+    else:
+        h0 = 0.01 * d0 / d1
+    h0 = min(h0, span, seg_hi - t)
+    for i in range(n_all):
+        ytmp[i] = y[i] + h0 * k1[i]
+    te = min(max(t + h0, seg_lo + tau), seg_hi - tau)
+    stats[0] += _eval(f, jac, mode, te, ytmp, p, kout, xa, xb, da, db, J)
+    d2 = 0.0
+    for i in range(n_all):
+        sc = atol + abs(y[i]) * rtol
+        d2 += ((kout[i] - k1[i]) / sc) ** 2
+    d2 = np.sqrt(d2 / n_all) / h0
+    if d1 <= 1e-15 and d2 <= 1e-15:
+        h1 = max(1e-6, h0 * 1e-3)
+    else:
+        h1 = (0.01 / max(d1, d2)) ** (1.0 / (error_order + 1.0))
+    return min(100.0 * h0, h1, span, max_step)
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _rms(v):
     s = 0.0
     for i in range(v.size):
@@ -266,34 +301,9 @@ def _dopri_core(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period, 
     te = min(max(t, seg_lo + tau), seg_hi - tau)
     stats[0] += _eval(f, jac, mode, te, y, p, k1, xa, xb, da, db, J)
 
-    if h <= 0.0:  # scipy's select_initial_step (Hairer et al. II.4)
-        d0 = 0.0
-        d1 = 0.0
-        for i in range(n_all):
-            sc = atol + abs(y[i]) * rtol
-            d0 += (y[i] / sc) ** 2
-            d1 += (k1[i] / sc) ** 2
-        d0 = np.sqrt(d0 / n_all)
-        d1 = np.sqrt(d1 / n_all)
-        if d0 < 1e-5 or d1 < 1e-5:
-            h0 = 1e-6
-        else:
-            h0 = 0.01 * d0 / d1
-        h0 = min(h0, t1 - t0, seg_hi - t0)
-        for i in range(n_all):
-            ytmp[i] = y[i] + h0 * k1[i]
-        te = min(max(t + h0, seg_lo + tau), seg_hi - tau)
-        stats[0] += _eval(f, jac, mode, te, ytmp, p, k2, xa, xb, da, db, J)
-        d2 = 0.0
-        for i in range(n_all):
-            sc = atol + abs(y[i]) * rtol
-            d2 += ((k2[i] - k1[i]) / sc) ** 2
-        d2 = np.sqrt(d2 / n_all) / h0
-        if d1 <= 1e-15 and d2 <= 1e-15:
-            h1 = max(1e-6, h0 * 1e-3)
-        else:
-            h1 = (0.01 / max(d1, d2)) ** (1.0 / 5.0)
-        h = min(100.0 * h0, h1, t1 - t0, max_step)
+    if h <= 0.0:
+        h = _initial_step(f, jac, mode, t, y, p, k1, ytmp, k2, xa, xb, da, db, J, rtol, atol,
+                          t1 - t0, seg_lo, seg_hi, tau, max_step, 4, stats)
 
     n_eval = t_eval.size
     while i_eval < n_eval and t_eval[i_eval] <= t0:
