@@ -299,6 +299,8 @@ def test_dynamics_scales_beside_every_diagram_equal_the_hand_values(quick_run):
                 assert np.allclose(ds["sun_speed_rad_per_s"].values, om * w_n * (1 + 96 / 24) / 96, rtol=1e-9)
             if name.endswith("_original"):  # the original system keeps the cold half backlash b_c
                 assert np.allclose(ds["half_backlash_dimensionless"].values[:, 0], 1.0, rtol=1e-9)
+            # every system: b / b_c with the hand value of b_c (the thermal readings' b differs from b_c)
+            assert np.allclose(ds["half_backlash_dimensionless"].values, ds["half_backlash_m"].values / b_c, rtol=1e-9)
 
 
 def test_report_states_the_plane_model_against_3d(quick_run):

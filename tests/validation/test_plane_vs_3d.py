@@ -74,6 +74,9 @@ def test_stated_flank_errors_are_those_of_the_three_models(stated, case):
                   100 * np.max(np.abs(p - s)) / scale, 100 * np.sqrt(np.mean((p - s) ** 2)) / scale]
         assert cells[4:8] == pytest.approx(expect, rel=1e-3, abs=1e-4)   # 4 significant digits
         assert cells[2] * 1e-6 == pytest.approx(s[np.argmax(np.abs(s))], rel=1e-3)
+        # the plane columns: each model's own value of largest magnitude, in µm (4 significant digits)
+        assert cells[0] * 1e-6 == pytest.approx(a[np.argmax(np.abs(a))], rel=1e-3)
+        assert cells[1] * 1e-6 == pytest.approx(p[np.argmax(np.abs(p))], rel=1e-3)
         if f.gear == "ring":
             # bracketed by the plane limits (signed), so plane stress and strain err on either side
             assert cells[0] < cells[2] < cells[1]
