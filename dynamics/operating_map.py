@@ -31,7 +31,7 @@ from .parameters import PlanetaryParameters, with_parameter
 from .response import ForcedSystem, planetary_system
 from planetherm.workers import folder_lock, run_tasks
 
-from .sweep import SweepSettings, _atomic_write_json, _atomic_write_npz, _run_chunk
+from .sweep import SweepSettings, _atomic_write_json, _atomic_write_npz, _read_npz_json, _run_chunk
 
 __all__ = ["MOTION_TYPES", "PlanetaryOperatingFactory", "OperatingMap", "operating_map",
            "motion_type"]
@@ -138,10 +138,7 @@ class OperatingMap:
 
     @classmethod
     def load(cls, directory, stem="operating_map"):
-        with open(os.path.join(directory, stem + ".json")) as fh:
-            meta = json.load(fh)
-        with np.load(os.path.join(directory, stem + ".npz"), allow_pickle=False) as d:
-            a = {k: d[k] for k in d.files}
+        meta, a = _read_npz_json(directory, stem)
         return cls(a["speeds_rad_per_s"], a["torques_n_m"], a["motion"], a["period"],
                    a["lle_per_period"], a["impact_code"], a.get("omega"), meta["complete"], 0,
                    meta["wall_time_s"])

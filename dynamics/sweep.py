@@ -122,6 +122,15 @@ def _atomic_write_json(path, obj):
     os.replace(tmp, path)
 
 
+def _read_npz_json(directory, stem):
+    """(metadata, arrays) of a result saved as ``stem``.json + ``stem``.npz."""
+    with open(os.path.join(directory, stem + ".json")) as fh:
+        meta = json.load(fh)
+    with np.load(os.path.join(directory, stem + ".npz"), allow_pickle=False) as d:
+        arrays = {k: d[k] for k in d.files}
+    return meta, arrays
+
+
 def _run_chunk(factory, values, indices, direction, settings, ckdir, max_new, fingerprint=""):
     """Run contiguous sweep points in order, carrying the state; returns list of points."""
     out = []
@@ -203,10 +212,7 @@ class BifurcationResult:
 
     @classmethod
     def load(cls, directory, stem="bifurcation"):
-        with open(os.path.join(directory, stem + ".json")) as fh:
-            meta = json.load(fh)
-        with np.load(os.path.join(directory, stem + ".npz"), allow_pickle=False) as d:
-            arr = {k: d[k] for k in d.files}
+        meta, arr = _read_npz_json(directory, stem)
         return cls(meta["parameter"], arr["values"], meta["direction"], arr["strobe"],
                    arr["lle"], arr["lle_per_period"], meta["motion"], arr["period"],
                    arr["impact_code"], arr["fractions"], tuple(meta["labels"]), [],
