@@ -44,7 +44,8 @@ __all__ = ["READINGS", "READING_TITLES", "SYSTEM_TITLES", "ThermalSweepFactory",
            "original_parameters", "thermal_tables", "extension_speeds", "rich_omega", "merge_sweeps",
            "run_dynamics_stage", "DYNAMICS_VERSION"]
 
-DYNAMICS_VERSION = 4  # 3: three readings, impact band on b_c, no clamped thermal data; 4: backlash switching functions
+DYNAMICS_VERSION = 5  # 3: three readings, impact band on b_c, no clamped thermal data; 4: backlash
+# switching functions; 5: shared harmonic basis of the Fourier stiffness (round-off changes)
 READINGS = ("study", "backlash", "physical")
 READING_TITLES = {"study": "study's coupled stiffness",
                   "backlash": "hot backlash + E(T)",

@@ -277,7 +277,8 @@ def _twenty_harmonic_set(omega=1.3):
 
 def test_stiffness_and_te_waves_equal_their_series_after_many_mesh_periods():
     """κ(t) and δ from the packed model (one cos/sin pair of Ωt per evaluation, each mesh's angle
-    by the addition theorem) against MeshStiffness.__call__ and the TE series evaluated with
+    by the addition theorem; the stiffness harmonics from one recurrence-built basis of Ωt and
+    phase-rotated coefficients) against MeshStiffness.__call__ and the TE series evaluated with
     numpy's cos/sin of every harmonic, up to 10⁴ mesh periods (where Ωt/2π is large)."""
     params = _twenty_harmonic_set()
     p = pack_parameters(params)

@@ -65,3 +65,48 @@ def test_mesh_phases_enter_as_time_shifts():
         planetary_rhs(t, y, p1, d)
         np.testing.assert_allclose(b, a, rtol=1e-9, atol=1e-12 * np.max(np.abs(a)))
         assert np.max(np.abs(d - a)) > 1e-4 * np.max(np.abs(a))   # the phases do act
+
+
+def test_fourier_stiffness_enters_each_planet_at_its_own_phase():
+    """A 20-harmonic Fourier mesh stiffness (the run's chain stiffness) in planetary_rhs against
+    the same stiffness given as a sampled table (the piecewise-linear path, no Fourier code)
+    whose nodes include every planet's phase φ_i = Ωt/2π − γ_i at the instant tested, with
+    values from MeshStiffness.__call__ (numpy cos/sin of every harmonic): linear interpolation
+    is exact at a node, so the two right-hand sides agree to round-off. Distinct planet phases
+    on both meshes, friction and TE on, so a wrong phase rotation of any harmonic shows."""
+    from planetherm.dynamics import MeshStiffness
+
+    base = dataclasses.replace(linear_parameters(), omega=0.9, friction_coefficient=0.05,
+                               sun_planet_phases=(0.0, 0.31, 0.62),
+                               planet_ring_phases=(0.17, 0.49, 0.83))
+    rng = np.random.default_rng(5)
+    h = np.arange(1, 21)
+    meshes = []
+    for mesh in (base.sun_planet, base.planet_ring):
+        k0 = mesh.stiffness.mean
+        st = MeshStiffness.fourier(k0, 0.1 * k0 * rng.standard_normal(20) / h,
+                                   0.1 * k0 * rng.standard_normal(20) / h)
+        # no damping: its coefficient is set from the stiffness's cycle mean, which the table's
+        # trapezoid mean only approximates; k̄ fixed for the same reason
+        meshes.append(dataclasses.replace(mesh, stiffness=st, transmission_error_cos_m=(1e-6,),
+                                          transmission_error_sin_m=(0.5e-6,), damping_ratio=0.0))
+    four = dataclasses.replace(base, sun_planet=meshes[0], planet_ring=meshes[1],
+                               reference_stiffness_n_per_m=meshes[0].stiffness.mean)
+    p_four = pack_parameters(four)
+    head = p_four[:int(p_four[28])].copy()   # the basis tail after it is scratch
+    y = static_state(four, p_four) + 0.05 * rng.standard_normal(8)
+    for t in (0.7, 123.4):
+        sampled = []
+        for mesh, gam in ((four.sun_planet, four.sun_planet_phases),
+                          (four.planet_ring, four.planet_ring_phases)):
+            phi = np.mod(four.omega * t / (2 * math.pi) - np.asarray(gam), 1.0)
+            nodes = np.unique(np.concatenate([np.linspace(0.0, 1.0, 401), phi]))
+            sampled.append(dataclasses.replace(
+                mesh, stiffness=MeshStiffness.sampled(tuple(nodes), tuple(mesh.stiffness(nodes)))))
+        p_tab = pack_parameters(dataclasses.replace(four, sun_planet=sampled[0], planet_ring=sampled[1]))
+        a, b = np.zeros(8), np.zeros(8)
+        planetary_rhs(t, y, p_four, a)
+        planetary_rhs(t, y, p_tab, b)
+        np.testing.assert_allclose(a, b, rtol=1e-10, atol=1e-12 * np.max(np.abs(b)))
+    # the right-hand side writes nothing but its basis tail
+    np.testing.assert_array_equal(p_four[:head.size], head)
