@@ -23,3 +23,11 @@ def test_free_body_with_a_linear_nodal_temperature_is_stress_free(steel):
     # and it is not the constant field: the body bends its shape (ε_xx varies with y and z)
     u = sol.displacement(mesh.p)
     assert np.ptp(u[2]) > 0.1 * a * float(np.ptp(t)) * 0.02
+    # stress-free, so the total strain is the thermal strain α (T − T_ref) δ_ij, shear included
+    pts = mesh.p[:, ::3]
+    eps = sol.strain(pts)
+    ref = a * (t[::3] - steel.reference_temperature_k)
+    tol = 1e-8 * a * float(np.ptp(t))
+    for i in range(3):
+        np.testing.assert_allclose(eps[i], ref, rtol=0, atol=tol)
+    assert np.max(np.abs(eps[3:])) < tol      # ε_yz, ε_xz, ε_xy

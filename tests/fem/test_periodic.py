@@ -131,3 +131,10 @@ def test_inconsistent_values_on_the_image_cut_are_refused():
     wrong = fem.FixedDisplacement("outer", ux=1e-6, uy=0.0)   # a translation is not cyclic
     with pytest.raises(ValueError, match="do not follow"):
         fem.solve_thermoelastic(sector, 300.0, STEEL, fixed=(wrong,), periodicity=per)
+
+
+@pytest.mark.parametrize("z", [17, 30, 96])
+def test_a_tooth_pitch_sector_counts_z_sectors(z):
+    """Periodicity(2π/z).n_sectors is z (the thermal chain multiplies a sector's heat by it)."""
+    per = Periodicity(2 * math.pi / z, "cut_lo", "cut_hi")
+    assert per.n_sectors == z

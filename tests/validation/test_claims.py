@@ -82,6 +82,9 @@ def test_t2():
     assert falling.verdict == DOES_NOT_HOLD
     short = cl.check_t2(RPM[:2], {"sun_pitch": logT()[:2]})
     assert short.verdict == INCONCLUSIVE
+    # three speeds are the fewest that test a curve (two fit any curve exactly): decided
+    three = cl.check_t2(RPM[[0, 5, 10]], {"sun_pitch": logT()[[0, 5, 10]]})
+    assert three.verdict == HOLDS
 
 
 def test_t3():

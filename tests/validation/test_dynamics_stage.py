@@ -237,3 +237,9 @@ def test_thermal_map_cells_are_the_readings_systems_at_their_operating_point(lim
     assert p.sun_planet.transmission_error_cos_m[0] == pytest.approx(case.dynamics.transmission_error_m - 1.5e-7, rel=1e-12)
     with pytest.raises(InputError):
         fac(rpm_to_rad_per_s(9000.0), 200.0)
+    # the grid's own end speeds are inside (to a relative 1e-9, round-off of rpm → rad/s), a
+    # relative 1e-6 beyond either end is not
+    for end, step in ((w1, -1e-6), (w2, 1e-6)):
+        assert fac(end, 200.0).params.omega == pytest.approx(base.omega_from_sun_speed(end), rel=1e-12)
+        with pytest.raises(InputError, match="map speed"):
+            fac(end * (1 + step), 200.0)

@@ -17,9 +17,10 @@ from planetherm.validation.thermal_sweep import ThermalSweep
 
 from test_dynamics_stage import _analytic_point
 
-# (torque point, mesh) → half backlash (m), k_m (N/m), k cos1 (N/m), k_T (N/m), e_T cos1 (m)
-DATA = {(0, "sp"): (40e-6, 5.0e8, 1.0e7, 1.0e9, 1.0e-7), (1, "sp"): (48e-6, 5.4e8, 3.0e7, 3.0e9, 5.0e-7),
-        (0, "pr"): (30e-6, 7.0e8, 2.0e7, 4.0e9, -2.0e-7), (1, "pr"): (34e-6, 7.8e8, 6.0e7, 8.0e9, 2.0e-7)}
+# (torque point, mesh) → half backlash (m), k_m (N/m), k cos1 (N/m), k_T (N/m), e_T cos1 (m),
+# e_T sin1 (m)
+DATA = {(0, "sp"): (40e-6, 5.0e8, 1.0e7, 1.0e9, 1.0e-7, 3.0e-8), (1, "sp"): (48e-6, 5.4e8, 3.0e7, 3.0e9, 5.0e-7, 7.0e-8),
+        (0, "pr"): (30e-6, 7.0e8, 2.0e7, 4.0e9, -2.0e-7, -4.0e-8), (1, "pr"): (34e-6, 7.8e8, 6.0e7, 8.0e9, 2.0e-7, 8.0e-8)}
 
 
 @pytest.fixture(scope="module")
@@ -30,11 +31,11 @@ def setup():
     for i in range(2):
         meshes = {}
         for sh, mesh in (("sp", "sun_planet"), ("pr", "planet_ring")):
-            hb, km, kc1, kt, te1 = DATA[(i, sh)]
+            hb, km, kc1, kt, te1, ts1 = DATA[(i, sh)]
             meshes[mesh] = dataclasses.replace(
                 base_point.meshes[mesh], half_backlash_hot_m=hb, stiffness_hot_n_per_m=km,
                 stiffness_hot_cos_n_per_m=np.array([kc1]), stiffness_hot_sin_n_per_m=np.array([0.0]),
-                stiffness_thermal_n_per_m=kt, te_cos_m=np.array([te1]), te_sin_m=np.array([0.0]),
+                stiffness_thermal_n_per_m=kt, te_cos_m=np.array([te1]), te_sin_m=np.array([ts1]),
                 # the cold values must not leak into a thermal system: make them distinct
                 half_backlash_cold_m=1e-3, stiffness_cold_n_per_m=1.0e7)
         pts.append(dataclasses.replace(base_point, meshes=meshes))
@@ -56,7 +57,7 @@ def test_torque_sweep_hands_each_mesh_its_own_quantities(setup, reading):
     phases = np.linspace(0, 1, 7, endpoint=False)
     static = case.dynamics.transmission_error_m
     for sh, mesh in (("sp", p.sun_planet), ("pr", p.planet_ring)):
-        hb, km, kc1, kt, te1 = (_interp(sh, j) for j in range(5))
+        hb, km, kc1, kt, te1, ts1 = (_interp(sh, j) for j in range(6))
         assert mesh.half_backlash_m == pytest.approx(hb, rel=1e-12)
         k_hot = km + kc1 * np.cos(2 * np.pi * phases)
         if reading == "study":
@@ -68,3 +69,6 @@ def test_torque_sweep_hands_each_mesh_its_own_quantities(setup, reading):
         # physical: the model's TE opens the mesh when positive, e_T closes it → static − e_T
         te = static - te1 if reading == "physical" else static
         assert mesh.transmission_error_cos_m[0] == pytest.approx(te, rel=1e-12, abs=1e-18)
+        # the case's static TE is a cosine: its sine term is e_T's alone, with the same sign
+        ts = -ts1 if reading == "physical" else 0.0
+        assert mesh.transmission_error_sin_m[0] == pytest.approx(ts, rel=1e-12, abs=1e-18)

@@ -6,6 +6,7 @@ tensor transformation σ' = R σ Rᵀ, u' = R u done here with numpy matrix prod
 from types import SimpleNamespace
 
 import numpy as np
+import pytest
 
 from planetherm.validation import fields
 
@@ -33,8 +34,15 @@ def test_sector_copies_turn_vectors_and_the_stress_tensor():
     data = fields.field_arrays(heat, elastic)
     p = np.array([[0.02, 0.001], [0.021, 0.0], [0.02, -0.001], [0.022, 0.0005]])
     n = 5
-    pts, _, out = fields._whole_gear(p, np.array([[0, 1, 2], [1, 2, 3]]), data, n)
+    tri = np.array([[0, 1, 2], [1, 2, 3]])
+    pts, tris, out = fields._whole_gear(p, tri, data, n)
     m = len(p)
+    # copy k's triangles join copy k's nodes: the sector's triangles turned by 2πk/n
+    assert tris.shape == (n * len(tri), 3) and tris.dtype.kind == "i"
+    for k in range(n):
+        a = 2 * np.pi * k / n
+        r = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+        np.testing.assert_allclose(pts[tris[k * len(tri):(k + 1) * len(tri)]], p[tri] @ r.T, rtol=1e-12)
     for k in range(n):
         a = 2 * np.pi * k / n
         r = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
@@ -50,3 +58,24 @@ def test_sector_copies_turn_vectors_and_the_stress_tensor():
             uv = r @ data["displacement_m"][i, :2].astype(float)
             np.testing.assert_allclose(out["displacement_m"][sl][i, :2], uv, atol=3e-7 * np.abs(uv).max())
         np.testing.assert_array_equal(out["von_mises_stress_Pa"][sl], data["von_mises_stress_Pa"])
+
+
+def test_mid_plane_of_an_extruded_mesh_is_the_plane_mesh():
+    """mid_plane of a field on tetrahedra (the 3D model's extruded mesh, 4 layers: z = 0, b/4,
+    b/2, 3b/4, b) is the node layer z = b/2 with the triangles of the plane mesh it was extruded
+    from: as many triangles, all of positive area, together the square's (0.04 m)², and that
+    layer's nodal values."""
+    from planetherm.fem.simple_meshes import unit_square_mesh
+    from planetherm.geometry.mesh3d import extrude
+
+    plane = unit_square_mesh(2, size=0.04)
+    solid = extrude(plane, 0.02, 4, grading=0.0)
+    pts, tets = solid.p.T, solid.t.T
+    data = {"temperature_K": 300.0 + 1e3 * pts[:, 2]}
+    p2, tri, d2 = fields.mid_plane({"sun": (pts, tets, data)})["sun"]
+    assert np.allclose(p2[:, 2], 0.01)
+    assert len(tri) == plane.t.shape[1]
+    x, y = p2[tri, 0], p2[tri, 1]
+    area = 0.5 * np.abs((x[:, 1] - x[:, 0]) * (y[:, 2] - y[:, 0]) - (x[:, 2] - x[:, 0]) * (y[:, 1] - y[:, 0]))
+    assert np.sum(area) == pytest.approx(0.04 ** 2, rel=1e-12) and np.all(area > 0)
+    np.testing.assert_allclose(d2["temperature_K"], 310.0, rtol=1e-12)

@@ -152,3 +152,16 @@ def test_ratio_above_celiks_minimum_is_not_noted():
     h = [1.0, 2.0, 4.0]
     g = grid_convergence(h, [1 + 0.01 * x ** 2 for x in h])
     assert not any("below" in n for n in g.notes), g.notes
+
+
+@pytest.mark.parametrize("p_true, r21, r32", [(2.0, 1.1, 2.0), (1.0, 1.1, 1.3), (0.5, 1.5, 4.0)])
+def test_observed_order_where_the_fixed_point_iteration_fails_is_found_by_bracketing(p_true, r21, r32):
+    """Manufactured three-grid series φ_k = h_k^p (h1 = 1, h2 = r21, h3 = r21 r32) with unequal
+    ratios for which Celik's fixed-point map does not contract (|dq/dp| ≥ ln r21): the exact
+    order p must still come out, from the bracketing fallback (signalled by iterations =
+    max_iter)."""
+    h = (1.0, r21, r21 * r32)
+    phi = [x ** p_true for x in h]
+    p, it = observed_order(r21, r32, phi[1] - phi[0], phi[2] - phi[1], max_iter=500)
+    assert it == 500
+    assert p == pytest.approx(p_true, rel=1e-9)

@@ -78,3 +78,29 @@ def test_verdict_sensitivity_lists_exactly_the_changed_verdicts(case, tmp_path):
         for rd, c, old, new in v["flips"]:
             assert old == out["base"][rd][c] and new == v["verdicts"][rd][c] and old != new
     assert (tmp_path / "sensitivity.json").is_file()
+
+
+def test_every_reference_output_reads_its_own_quantity_in_its_unit():
+    """OUTPUTS on a hand-made result whose every quantity is a distinct number: each label must
+    give its own quantity, converted to its unit by hand (K → °C: − 273.15; m → µm: × 1e6;
+    N/m → N/µm: × 1e−6), so a swapped mesh or gear or a wrong factor shows."""
+    from types import SimpleNamespace
+
+    from planetherm.validation.sensitivity import OUTPUTS
+
+    gears = {g: SimpleNamespace(flank_mean_temperature_k=t) for g, t in
+             (("sun", 363.15), ("planet", 350.15), ("ring", 345.15))}
+    meshes = {"sun_planet": SimpleNamespace(backlash_change_m=np.array([1e-6, -5.5e-6, 2e-6]),
+                                            stiffness_hot_n_per_m=6.0e8, stiffness_coupled_n_per_m=2.9e8),
+              "planet_ring": SimpleNamespace(backlash_change_m=np.array([-1e-6, 2.25e-6]),
+                                             stiffness_hot_n_per_m=7.5e8, stiffness_coupled_n_per_m=4.9e8)}
+    r = SimpleNamespace(gears=gears, meshes=meshes)
+    expected = {"sun flank temperature": ("°C", 90.0), "planet flank temperature": ("°C", 77.0),
+                "ring flank temperature": ("°C", 72.0), "max |Δj| SP": ("µm", 5.5),
+                "max |Δj| PR": ("µm", 2.25), "k_m(E(T)) SP": ("N/µm", 600.0),
+                "k_m(E(T)) PR": ("N/µm", 750.0), "coupled k_c SP": ("N/µm", 290.0),
+                "coupled k_c PR": ("N/µm", 490.0)}
+    assert set(OUTPUTS) == set(expected)
+    for label, (unit, value) in expected.items():
+        assert OUTPUTS[label][0] == unit
+        assert OUTPUTS[label][1](r) == pytest.approx(value, rel=1e-12), label

@@ -162,3 +162,28 @@ def test_deformation_table_quotes_the_signed_value_of_largest_magnitude(result):
         ring.analytic_held_normal_displacement_m.min() * 1e6)
     sun = result.gears["sun"].loaded_flanks["drive_flank"]
     assert rows[FLANK_TITLES[("sun", "drive_flank")]][1] == pytest.approx(sun.fe_normal_displacement_m.max() * 1e6)
+
+
+def test_radial_profile_bins_and_area_mean_by_hand():
+    """radial_profile on an annulus a = 20 mm … b = 50 mm meshed in 160 rings: 20 equal bins of
+    width (b − a)/20, each bin's radius the mean of its nodes' radii (inside the bin), the value of
+    f = r the same; _area_mean (the planet's mean temperature of the reference state) of the
+    linear T = 300 + 1000 x + 2000 y K on the annulus is 300 K exactly (one-point rule exact for
+    a linear field, centroid of the annulus at the origin)."""
+    from types import SimpleNamespace
+
+    from planetherm.fem.simple_meshes import annulus_mesh
+    from planetherm.validation.thermal_chain import _area_mean, radial_profile
+
+    a, b, n = 0.02, 0.05, 20
+    mesh = annulus_mesh(a, b, 160)
+    r = np.hypot(*mesh.p)
+    rad, val = radial_profile(mesh, r, n_bins=n)
+    assert rad.size == n
+    width = (b - a) / n
+    k = np.arange(n)
+    assert np.all(rad >= a + k * width - 1e-12) and np.all(rad <= a + (k + 1) * width + 1e-12)
+    np.testing.assert_allclose(val, rad, rtol=1e-12)
+    heat = SimpleNamespace(temperature=lambda x: 300.0 + 1000.0 * x[0] + 2000.0 * x[1])
+    # the polygonal annulus (n_theta nodes on each circle) has its centroid at the origin
+    assert _area_mean(mesh, heat) == pytest.approx(300.0, abs=1e-9)

@@ -124,3 +124,36 @@ def test_line_fit_of_exact_constant_data_has_unit_r2():
         fit = fit_linear([1.0, 2.0, 3.0], [y, y, y])
         assert fit.slope == pytest.approx(0.0, abs=1e-12 * max(1.0, abs(y))) and fit.r2 == 1.0, y
     assert fit_linear([1.0, 2.0, 3.0], [5.0, 5.0, 5.0 + 1e-6]).r2 < 1.0
+
+
+def test_deformation_rows_by_hand():
+    """compare.deformation_rows on a hand-made result (samples listed root to tip; the ring's
+    root is its largest radius): FE and analytic largest magnitude, max
+    and mean |difference| in µm and in % of max |FE|, the "both rise root to tip" column and
+    the "analytic ≥ FE" column, by hand; an analytic flank that falls must read "no"."""
+    from types import SimpleNamespace
+
+    r = np.array([0.030, 0.031, 0.032, 0.033])
+    fe = np.array([1.0e-6, 2.0e-6, 3.0e-6, 4.0e-6])          # rises root to tip
+    an_up = np.array([1.5e-6, 2.5e-6, 3.0e-6, 4.5e-6])       # rises, ≥ FE everywhere
+    an_down = np.array([4.5e-6, 3.0e-6, 2.5e-6, 1.5e-6])     # falls (its differences: < −1e-3 · 4 µm)
+    gears = {}
+    for g, name in compare._flanks():
+        a = an_down if g == "planet" else an_up
+        rr = r[::-1] if g == "ring" else r              # the ring's root is its largest radius
+        flank = SimpleNamespace(radius_m=rr, fe_normal_displacement_m=fe, analytic_normal_displacement_m=a,
+                                analytic_held_normal_displacement_m=a - 1.0e-6)
+        gears.setdefault(g, SimpleNamespace(loaded_flanks={})).loaded_flanks[name] = flank
+    rows = compare.deformation_rows(SimpleNamespace(gears=gears))
+    by_title = {row[0]: row for row in rows}
+    assert len(rows) == len(compare._flanks()) + 1        # + the ring held by the housing
+    sun = by_title[compare.FLANK_TITLES[("sun", "drive_flank")]]
+    # |an − fe| = 0.5, 0.5, 0, 0.5 µm: max 0.5, mean 0.375; % of max |FE| = 4 µm: 12.5, 9.375
+    assert sun[1:7] == pytest.approx([4.0, 4.5, 0.5, 0.375, 12.5, 9.375], rel=1e-12)
+    assert sun[7] == "yes" and sun[8] == "yes"
+    for (g, name), row in ((k, by_title[compare.FLANK_TITLES[k]]) for k in compare._flanks()):
+        assert row[7] == ("no" if g == "planet" else "yes"), (g, name)
+    held = by_title["ring (analytic: held by the housing)"]
+    # held: an − 1 µm − fe = −0.5, −0.5, −1, −0.5 µm: max 1, mean 0.625; none ≥ 0
+    assert held[3:5] == pytest.approx([1.0, 0.625], rel=1e-12)
+    assert held[8] == "no (0 % of points)"

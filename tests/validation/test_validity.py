@@ -68,3 +68,13 @@ def test_quiet_and_verbose_levels():
     logging.getLogger("planetherm.validation.cache").debug("cache hit")
     assert "cache hit" in buf.getvalue()
     logs.configure(0)
+
+
+def test_a_reissued_warning_points_at_the_code_that_reissued_it():
+    """reissue raises each collected warning with stacklevel 2: attributed to its caller's line
+    (where the parent process handles the worker's results), not to validity.py itself, so that
+    Python's once-per-location filter and the printed location name the caller."""
+    with warnings.catch_warnings(record=True) as got:
+        warnings.simplefilter("always")
+        reissue([(ModelValidityWarning, "fit used outside its domain")])
+    assert len(got) == 1 and got[0].filename == __file__
