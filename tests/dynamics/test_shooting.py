@@ -152,3 +152,26 @@ def test_unstable_orbit_is_found_and_flagged():
 def test_bad_period_multiple_is_rejected():
     with pytest.raises(InputError, match="period_multiple"):
         periodic_orbit(duffing_system(), [0.0, 0.0], period_multiple=0)
+
+
+def test_finite_difference_monodromy_counts_every_flow_it_integrates():
+    """Without a Jacobian the monodromy is central differences of 2n + 1 flows (the base one and
+    y0 ± h e_j, h = 1e-6 max(1, |y0_j|)); its f-evaluation count must be theirs summed, each
+    counted by the public integrator on the same span and tolerances, and M must equal the
+    Jacobian-based monodromy of the same Duffing system to the differences' truncation error."""
+    from planetherm.dynamics import integrate
+
+    with_jac = duffing_system(zeta=0.1, gamma=1.0, force=0.3, omega=1.2)
+    system = dataclasses.replace(with_jac, jac=None)
+    y0 = np.array([0.3, -0.2])
+    y_end, M, nfev = monodromy(system, y0, rtol=1e-10, atol=1e-12)
+    starts = [y0]
+    for j in range(2):
+        e = np.zeros(2)
+        e[j] = 1e-6 * max(1.0, abs(y0[j]))
+        starts += [y0 + e, y0 - e]
+    ref = sum(integrate(system.rhs, y, (0.0, system.period), system.p, rtol=1e-10, atol=1e-12).nfev
+              for y in starts)
+    assert nfev == ref
+    _, M_jac, _ = monodromy(with_jac, y0, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(M, M_jac, atol=1e-5 * np.max(np.abs(M_jac)))
