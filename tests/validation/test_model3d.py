@@ -7,6 +7,8 @@ heat balance (1e-9, issue 3); the end-face Biot estimate of tests/fem/test_3d_li
 bracketing of a clamped ring by the plane idealisations (plane stress lets the rim grow axially,
 plane strain holds it everywhere; the clamped 3D wall holds it only at the wall).
 """
+import json
+
 import numpy as np
 import pytest
 
@@ -122,6 +124,8 @@ def test_3d_chain_writes_3d_fields_that_open_in_meshio(models, case, cache_dir, 
     torque = ThermalSweep("torque", np.array([op.sun_torque_n_m]), (solid,))
     out = write_run_fields(case, settings, Cache(cache_dir), speed, torque, tmp_path)
     assert out["missing"] == []
+    index = json.loads((tmp_path / "fields" / "fields.json").read_text())
+    assert index["model"] == "3d" and set(index["units"]) == set(FIELD_UNITS_3D)
     for g in GEARS:
         m = meshio.read(tmp_path / "fields" / f"{g}_5000rpm_100Nm.vtu")
         assert [c.type for c in m.cells] == ["tetra"] and m.points.shape[1] == 3

@@ -139,6 +139,8 @@ def test_run_folder_fields_open_in_meshio_with_names_and_units(quick_run):
 
     index = json.loads((quick_run / "fields" / "fields.json").read_text())
     assert index["units"]["temperature_K"] == "K" and index["units"]["von_mises_stress_Pa"] == "Pa"
+    # the run is the plane model: its index says so and lists the plane fields only
+    assert index["model"] == "plane" and set(index["units"]) == set(FIELD_UNITS)
     import xarray as xr
 
     with xr.open_dataset(quick_run / "data" / "thermal_speed.nc", engine="h5netcdf") as d:
