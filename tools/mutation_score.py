@@ -10,6 +10,7 @@ core (the ``local`` distributor), so use a clean work tree and run nothing else 
 Commands::
 
     python tools/mutation_score.py run analytic fem dynamics validation   # init, filter, sample, exec
+    python tools/mutation_score.py --sessions fresh run fem --seed 16 --size 30   # another sample
     python tools/mutation_score.py recheck analytic --command "python -m pytest -x -q -p no:cacheprovider"
     python tools/mutation_score.py report analytic fem dynamics validation
 
@@ -58,11 +59,28 @@ def _key(mutation) -> str:
     return f"{mutation.module_path}:{mutation.operator_name}:{mutation.occurrence}"
 
 
-def run(packages, sessions: Path) -> None:
-    """Initialise, filter, sample and execute one Cosmic Ray session per package."""
+def _sample_config(package: str, sessions: Path, seed: int | None, size: int | None) -> Path:
+    """The package's config, or a copy in ``sessions`` with another sample seed or size (a fresh
+    sample of the same frame, e.g. to score tests written for an earlier sample's survivors)."""
+    cfg = CONFIGS / f"{package}.toml"
+    if seed is None and size is None:
+        return cfg
+    import tomli_w
+
+    data = tomllib.loads(cfg.read_text())
+    sample = data["cosmic-ray"]["filters"]["sample"]
+    sample.update({k: v for k, v in (("seed", seed), ("size", size)) if v is not None})
+    out = sessions / f"{package}.toml"
+    out.write_text(tomli_w.dumps(data))
+    return out
+
+
+def run(packages, sessions: Path, seed: int | None = None, size: int | None = None) -> None:
+    """Initialise, filter, sample and execute one Cosmic Ray session per package (``seed``,
+    ``size``: override the config's sample)."""
     sessions.mkdir(parents=True, exist_ok=True)
     for package in packages:
-        cfg, db = CONFIGS / f"{package}.toml", _session(sessions, package)
+        cfg, db = _sample_config(package, sessions, seed, size), _session(sessions, package)
         for cmd in (["cosmic-ray", "init", "--force", str(cfg), str(db)],
                     ["cr-filter-operators", str(db), str(cfg)],
                     [sys.executable, str(ROOT / "tools" / "cr_sample_filter.py"), str(db), str(cfg)],
@@ -156,6 +174,8 @@ def main(argv=None) -> int:
     sub = ap.add_subparsers(dest="cmd", required=True)
     p = sub.add_parser("run")
     p.add_argument("packages", nargs="*", default=list(PACKAGES))
+    p.add_argument("--seed", type=int, help="sample seed (default: the config's)")
+    p.add_argument("--size", type=int, help="sample size per package (default: the config's)")
     p = sub.add_parser("recheck")
     p.add_argument("package")
     p.add_argument("--command", help="test command (default: the package's own, from its config)")
@@ -168,7 +188,7 @@ def main(argv=None) -> int:
     p.add_argument("target", type=Path)
     a = ap.parse_args(argv)
     if a.cmd == "run":
-        run(a.packages, a.sessions)
+        run(a.packages, a.sessions, a.seed, a.size)
     elif a.cmd == "recheck":
         cfg = tomllib.loads((CONFIGS / f"{a.package}.toml").read_text())["cosmic-ray"]
         recheck(a.package, a.sessions, a.command or cfg["test-command"], a.timeout or float(cfg["timeout"]),
