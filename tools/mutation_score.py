@@ -10,7 +10,7 @@ core (the ``local`` distributor), so use a clean work tree and run nothing else 
 Commands::
 
     python tools/mutation_score.py run analytic fem dynamics validation   # init, filter, sample, exec
-    python tools/mutation_score.py --sessions fresh run fem --seed 16 --size 30   # another sample
+    python tools/mutation_score.py --sessions mutation-sessions/seed16 run fem --seed 16 --size 30
     python tools/mutation_score.py recheck analytic --command "python -m pytest -x -q -p no:cacheprovider"
     python tools/mutation_score.py report analytic fem dynamics validation
 
