@@ -216,3 +216,10 @@ def test_n5():
     assert same.verdict == DOES_NOT_HOLD and "no periodic -> quasi-periodic" in same.evidence
     high_only = ["P1", "P1", "QP", "P1", "P1", "QP", "QP", "QP"]
     assert cl.check_n5(torque, orig, high_only, torque_low=230.0).verdict == DOES_NOT_HOLD
+
+
+def test_n1_needs_three_omega_values():
+    """N1 asks for a sequence with at least two transitions: two Ω values cannot show one, so
+    two points leave it inconclusive (too little data), not 'does not hold'."""
+    r = cl.check_n1([0.5, 1.0], ["period-1", "chaotic"], [-0.1, 0.05])
+    assert r.verdict == INCONCLUSIVE

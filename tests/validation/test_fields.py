@@ -79,3 +79,35 @@ def test_mid_plane_of_an_extruded_mesh_is_the_plane_mesh():
     area = 0.5 * np.abs((x[:, 1] - x[:, 0]) * (y[:, 2] - y[:, 0]) - (x[:, 2] - x[:, 0]) * (y[:, 1] - y[:, 0]))
     assert np.sum(area) == pytest.approx(0.04 ** 2, rel=1e-12) and np.all(area > 0)
     np.testing.assert_allclose(d2["temperature_K"], 310.0, rtol=1e-12)
+
+
+def test_points_of_interest_are_the_reference_and_each_sweep_top():
+    """fields.points_of_interest: the speed-sweep point nearest the case's torque-sweep speed at
+    the speed sweep's torque, the last (highest) speed and the last (highest) torque."""
+    from types import SimpleNamespace
+
+    sweeps = SimpleNamespace(torque_speed_rad_per_s=520.0, speed_torque_n_m=100.0)
+    case = SimpleNamespace(sweeps=sweeps)
+    speed = SimpleNamespace(x=np.array([100.0, 510.0, 1000.0, 2000.0]))
+    torque = SimpleNamespace(x=np.array([100.0, 200.0, 360.0]))
+    pts = fields.points_of_interest(case, speed, torque)
+    got = {k: (v.sun_speed_rad_per_s, v.sun_torque_n_m) for k, v in pts.items()}
+    assert got == {"reference": (510.0, 100.0), "highest speed": (2000.0, 100.0),
+                   "highest torque": (520.0, 360.0)}
+
+
+def test_mid_plane_does_not_depend_on_the_node_order_of_the_tetrahedra():
+    """The same extruded mesh with the four nodes of every tetrahedron in a random order (still the
+    same tetrahedra): the mid-plane slice must have the same triangles."""
+    from planetherm.fem.simple_meshes import unit_square_mesh
+    from planetherm.geometry.mesh3d import extrude
+
+    solid = extrude(unit_square_mesh(2, size=0.04), 0.02, 4, grading=0.0)
+    pts, tets = solid.p.T, solid.t.T
+    rng = np.random.default_rng(2)
+    shuffled = np.take_along_axis(tets, np.argsort(rng.random(tets.shape), axis=1), axis=1)
+    data = {"temperature_K": 300.0 + 0 * pts[:, 0]}
+    a = fields.mid_plane({"g": (pts, tets, data)})["g"][1]
+    b = fields.mid_plane({"g": (pts, shuffled, data)})["g"][1]
+    assert len(a) == len(b) > 0
+    np.testing.assert_array_equal(np.unique(np.sort(a, axis=1), axis=0), np.unique(np.sort(b, axis=1), axis=0))

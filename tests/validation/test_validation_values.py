@@ -157,3 +157,18 @@ def test_deformation_rows_by_hand():
     # held: an − 1 µm − fe = −0.5, −0.5, −1, −0.5 µm: max 1, mean 0.625; none ≥ 0
     assert held[3:5] == pytest.approx([1.0, 0.625], rel=1e-12)
     assert held[8] == "no (0 % of points)"
+
+
+def test_d1_reads_the_ring_flank_from_root_to_tip():
+    """compare.d1_results hands check_d1 the ring flank ordered root (largest radius) → tip:
+    a flank whose analytic and FE deformation both rise towards the tip (smaller radius), the
+    analytic above the FE, must hold; the same flank read tip → root would fall and fail."""
+    from types import SimpleNamespace
+
+    r = np.array([0.0870, 0.0875, 0.0880, 0.0885, 0.0890])   # samples in any order of radius
+    toward_tip = (r.max() - r) / (r.max() - r.min())          # 0 at the root, 1 at the tip
+    fe = -20e-6 + 5e-6 * toward_tip
+    an = fe + 1e-6
+    flank = SimpleNamespace(radius_m=r, analytic_normal_displacement_m=an, fe_normal_displacement_m=fe)
+    res = SimpleNamespace(gears={"ring": SimpleNamespace(loaded_flanks={"drive_flank": flank})})
+    assert compare.d1_results(res).verdict == "holds"
