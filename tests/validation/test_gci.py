@@ -154,7 +154,9 @@ def test_ratio_above_celiks_minimum_is_not_noted():
     assert not any("below" in n for n in g.notes), g.notes
 
 
-@pytest.mark.parametrize("p_true, r21, r32", [(2.0, 1.1, 2.0), (1.0, 1.1, 1.3), (0.5, 1.5, 4.0)])
+# 99: near the top of the bracketing grid's documented range 1e-4 … 100
+@pytest.mark.parametrize("p_true, r21, r32", [(2.0, 1.1, 2.0), (1.0, 1.1, 1.3), (0.5, 1.5, 4.0),
+                                              (99.0, 1.1, 2.0)])
 def test_observed_order_where_the_fixed_point_iteration_fails_is_found_by_bracketing(p_true, r21, r32):
     """Manufactured three-grid series φ_k = h_k^p (h1 = 1, h2 = r21, h3 = r21 r32) with unequal
     ratios for which Celik's fixed-point map does not contract (|dq/dp| ≥ ln r21): the exact

@@ -95,6 +95,17 @@ def test_compare_report_shows_the_three_models(models, case, cache_dir, tmp_path
     for text in ("Plane models against 3D", "plane strain", "3D, width mean", "3D, mid-plane",
                  "D1 judged against", "3D FE (width mean)"):
         assert text in html
+    # the temperature table: each gear's pitch, max and flank-mean temperature in °C (K − 273.15)
+    # of the plane chain on the same meshes (its heat problem is the plane-stress model's)
+    import re
+    table = html[html.index('<h2 id="temperatures">'):]
+    table = table[:table.index("</table>")]
+    for g, gr in models[0].gears.items():
+        row = re.search(rf"<td>{g}</td>(.*?)</tr>", table, re.S).group(1)
+        cells = [float(c) for c in re.findall(r'<td class="num">([^<]*)</td>', row)]
+        want = [gr.pitch_temperature_k - 273.15, gr.max_temperature_k - 273.15,
+                gr.flank_mean_temperature_k - 273.15]
+        assert cells == pytest.approx(want, rel=1e-3), g    # the table's 4 significant digits
     assert d1_results(models[2]).verdict in ("holds", "does not hold", "inconclusive")
     args = cli.build_parser().parse_args(["compare", "--layers", "4", "--ring-mounting", "radial",
                                           "--size-factor-3d", "2.5"])
