@@ -10,6 +10,7 @@ import pytest
 
 from planetherm import analytic as an
 from planetherm.analytic import convection
+from planetherm.analytic.iso6336 import basic_rack_factor
 from planetherm.analytic.tooth_compliance import tooth_compliance, tooth_model
 from planetherm.errors import InputError
 
@@ -135,3 +136,36 @@ def test_fourier_series_evaluation_by_hand():
     km = an.MeshStiffnessCycle("sun_planet", np.zeros(1), np.zeros(1), 1.0, np.array([0.5, 2.0]),
                                np.array([3.0, -1.0]), 1.0, 1.0, 0.5, 1.5)
     assert float(km.evaluate(0.125)) == pytest.approx(3.5 * math.sqrt(2) / 2, rel=1e-14)
+
+
+def test_basic_rack_factor_default_is_the_iso_standard_rack():
+    """ISO 6336-1 eq. 104, C_B = [1 + 0.5(1.2 − h_fP/m_n)][1 − 0.02(20° − α_Pn)]; the default is
+    the ISO 53 standard basic rack h_fP/m_n = 1.25, α_Pn = 20°: by hand 1 + 0.5(−0.05) = 0.975."""
+    assert basic_rack_factor() == pytest.approx(0.975, rel=1e-15)
+    # h_fP/m_n = 1.4, α_Pn = 25°: (1 − 0.1)(1 + 0.1) = 0.99
+    assert basic_rack_factor(1.4, math.radians(25.0)) == pytest.approx(0.99, rel=1e-14)
+
+
+def test_iso_single_stiffness_just_below_100_n_per_mm_is_reduced():
+    """ISO 6336-1 eq. 100: for F_t K_A/b < 100 N/mm, c' = c'_th C_M C_R C_B (F_t K_A/b / 100)^0.25.
+    By hand for z = 24/36, x = 0: q' = 0.04723 + 0.15551/24 + 0.25791/36 (Table 9), C_M = 0.8,
+    C_R = 1, C_B = 0.975; at 99.5 N/mm the factor is 0.995^0.25; at 100 N/mm it is 1."""
+    c_full = 0.8 * 0.975 / (0.04723 + 0.15551 / 24 + 0.25791 / 36)
+    below = an.iso_mesh_stiffness(24, 36, 1.65, 0.03, line_load_n_per_mm=99.5)
+    assert below.single == pytest.approx(c_full * 0.995 ** 0.25, rel=1e-12)
+    assert below.mesh == pytest.approx(c_full * 0.995 ** 0.25 * (0.75 * 1.65 + 0.25), rel=1e-12)
+    at = an.iso_mesh_stiffness(24, 36, 1.65, 0.03, line_load_n_per_mm=100.0)
+    assert at.single == pytest.approx(c_full, rel=1e-12)
+
+
+def test_positive_refuses_zero():
+    """positive(): every entry must be > 0; zero is refused with the field named (a zero number
+    of teeth would otherwise divide by zero in ISO 6336-1 Table 9 instead of an InputError)."""
+    for zero in (0.0, np.array([0.03, 0.0])):
+        with pytest.raises(InputError) as err:
+            an._common.positive("gearset.face_width_m", zero)
+        assert err.value.value == 0.0
+    with pytest.raises(InputError, match="z_1"):
+        an.theoretical_single_stiffness(0, 36)
+    # nonnegative() accepts the same zero
+    assert float(an._common.nonnegative("x", 0.0)) == 0.0

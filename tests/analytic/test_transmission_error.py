@@ -48,6 +48,25 @@ def test_uniform_gear_1_against_cold_gear_2_te_is_the_pitch_mismatch_sawtooth(ca
     assert 0 < te_k.peak_to_peak_m < dp
 
 
+
+@pytest.mark.parametrize("mesh, hot", [("sun_planet", "sun"), ("planet_ring", "planet")])
+def test_pitch_mismatch_sawtooth_fourier_coefficients(case, materials, mesh, hot):
+    """Fourier coefficients of the sawtooth above, by hand. With f = frac(ε_α) (1 < ε_α < 2), equal
+    shares: e_T(φ) = ε s_A + Δp_b φ + (Δp_b/2)·[φ ≤ f]. Integrating over one cycle,
+    b_h = 2∫e_T sin 2πhφ dφ = −Δp_b (1 + cos 2πhf)/(2πh), a_h = 2∫e_T cos 2πhφ dφ = Δp_b sin 2πhf/(2πh).
+    The piecewise-linear wave is integrated exactly by the Gauss–Legendre pieces split at f, so
+    the only deviation is e_j = ε s_j to O(ε) relative (ε = α·1 K ≈ 1e-5; measured ≤ 2e-10 of each coefficient):
+    tolerance 1e-9 Δp_b, as for the mismatch above."""
+    g = mesh_geometry(case.gearset, mesh)
+    assert 1.0 < g.contact_ratio < 2.0
+    dp = materials[hot].thermal_expansion_per_k * 1.0 * g.base_pitch_m
+    delta_t = {"sun": 0.0, "planet": 0.0, "ring": 0.0, hot: 1.0}
+    te = an.thermal_transmission_error(case.gearset, mesh, materials, delta_t, 100.0, load_sharing="equal",
+                                       n_phase=8, harmonics=5)
+    f, h = g.contact_ratio % 1.0, np.arange(1, 6)
+    np.testing.assert_allclose(te.sine_m, -dp * (1 + np.cos(2 * np.pi * h * f)) / (2 * np.pi * h), rtol=0, atol=1e-9 * dp)
+    np.testing.assert_allclose(te.cosine_m, dp * np.sin(2 * np.pi * h * f) / (2 * np.pi * h), rtol=0, atol=1e-9 * dp)
+
 def test_backlash_uses_the_driven_gears_own_base_pitch(case, materials):
     # Sun ΔT = 50 K hotter than a cold planet, no carrier growth. With the planet's own (cold)
     # base pitch the linearised increment of model.md §8 reduces to Δj = −Δs_b1 − 2 α_w Δr_b1

@@ -152,3 +152,23 @@ def test_bad_method_and_events_raise_input_error():
     with pytest.raises(InputError, match="n_events"):
         integrate(dead_zone_oscillator, [0.3, 1.0], (0.0, 1.0), np.array([0.3]),
                   events=dead_zone_boundaries, n_events=0)
+
+
+@ode_function
+def root_growth(t, y, p, d):
+    """y' = √(t + 1/4): defined for t ≥ −1/4 only (NaN before)."""
+    d[0] = np.sqrt(t + 0.25)
+
+
+@pytest.mark.parametrize("method", ["rk45", "dop853"])
+def test_first_evaluation_is_at_t0_when_a_switch_is_near(method):
+    """The first right-hand side evaluation is at t0 even with a switching instant 0.5 after it
+    (it is only clamped away from the segment ends by round-off, 64 ε max(1, |t|)): y' = √(t + 1/4)
+    from y(0) = 0 has the closed form y = (2/3)[(t + 1/4)^{3/2} − 1/8] (an evaluation at t < −1/4
+    would give NaN). y' does not depend on y (a quadrature: no error propagation), so the global
+    error is at most the sum of the accepted steps' local error bounds, N (atol + rtol max |y|)."""
+    sol = integrate(root_growth, [0.0], (0.0, 2.0), None, t_eval=np.array([0.5, 2.0]), rtol=1e-10,
+                    atol=1e-12, switch_times=[0.5], method=method)
+    exact = 2.0 / 3.0 * ((np.array([0.5, 2.0]) + 0.25) ** 1.5 - 0.125)
+    assert sol.success
+    np.testing.assert_allclose(sol.y[:, 0], exact, rtol=0, atol=sol.naccepted * (1e-12 + 1e-10 * exact[-1]))

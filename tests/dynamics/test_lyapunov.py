@@ -62,3 +62,31 @@ def test_variational_lle_across_located_backlash_kinks_equals_floquet_exponent()
                        n_events=system.n_events, rtol=1e-8, atol=1e-11)
     assert run.ncuts > 100  # the kinks were met and located
     assert run.lle * T == pytest.approx(floquet, rel=1e-5)
+
+
+@ode_function
+def uniform_growth(t, y, p, d):
+    d[0] = p[0] * y[0]
+    d[1] = p[0] * y[1]
+
+
+@ode_jacobian
+def uniform_growth_jac(t, y, p, J):
+    J[0, 0] = p[0]
+    J[0, 1] = 0.0
+    J[1, 0] = 0.0
+    J[1, 1] = p[0]
+
+
+@pytest.mark.parametrize("method", ["variational", "benettin"])
+def test_lle_from_a_given_tangent_is_exact_from_the_first_period(method):
+    """y' = λ y in the plane: every tangent grows by exactly e^{λT} per period, so with averaging
+    from the first period (n_skip = n_plain = 0) the LLE is λ only if the user's tangent (3, 4)
+    is normalised by its Euclidean norm 5 (a wrong start length L adds ln(5/L)/(K T))."""
+    from planetherm.dynamics import periodic_run
+
+    lam, T, K = -0.5, 1.0, 4
+    run = periodic_run(uniform_growth, [1.0, 2.0], np.array([lam]), T, K, n_skip=0, n_plain=0,
+                       lyapunov=method, jac=uniform_growth_jac, tangent=[3.0, 4.0], d0=1e-6,
+                       rtol=1e-11, atol=1e-14)
+    assert run.lle == pytest.approx(lam, abs=1e-8)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from planetherm.dynamics import (MeshStiffness, linear_matrices, mesh_quantities,
+from planetherm.dynamics import (MeshStiffness, linear_matrices, mesh_quantities, ode_function,
                                  pack_parameters, planetary_system, reference_parameters,
                                  steady_response)
 from planetherm.dynamics.oscillators import duffing_system
@@ -175,3 +175,50 @@ def test_finite_difference_monodromy_counts_every_flow_it_integrates():
     assert nfev == ref
     _, M_jac, _ = monodromy(with_jac, y0, rtol=1e-10, atol=1e-12)
     np.testing.assert_allclose(M, M_jac, atol=1e-5 * np.max(np.abs(M_jac)))
+
+
+@ode_function
+def duffing_with_tangent(t, y, p, d):
+    """[x, x', v1, v2]' = [f(t, x), J(t, x) v] of planetherm's Duffing (x'' + 2ζx' + αx + γx³ =
+    F cos Ωt, p = [ζ, α, γ, F, Ω]), the variational equations written out by hand."""
+    d[0] = y[1]
+    d[1] = p[3] * np.cos(p[4] * t) - 2.0 * p[0] * y[1] - p[1] * y[0] - p[2] * y[0] * y[0] * y[0]
+    d[2] = y[3]
+    d[3] = (-p[1] - 3.0 * p[2] * y[0] * y[0]) * y[2] + (-2.0 * p[0]) * y[3]
+
+
+def test_variational_monodromy_counts_every_flow_it_integrates():
+    """With a Jacobian the monodromy integrates the state with one tangent column e_j per column;
+    its f-evaluation count must be the n augmented flows' summed, each counted by the public
+    integrator on the hand-written augmented system over the same span and tolerances."""
+    from planetherm.dynamics import integrate
+
+    system = duffing_system(zeta=0.1, gamma=1.0, force=0.3, omega=1.2)
+    y0 = np.array([0.3, -0.2])
+    _, _, nfev = monodromy(system, y0, rtol=1e-10, atol=1e-12)
+    ref = sum(integrate(duffing_with_tangent, np.concatenate((y0, e)), (0.0, system.period), system.p,
+                        rtol=1e-10, atol=1e-12).nfev for e in np.eye(2))
+    assert nfev == ref
+
+
+def test_periodic_orbit_counts_the_settling_flow_and_the_monodromy():
+    """Linear Duffing (γ = 0): the periodic orbit is x = Re(X e^{iΩt}), X = F/(1 − Ω² + 2iζΩ), so
+    started on it with one settling period Newton converges at the first monodromy. The orbit's
+    f-evaluation count must then be the settling flow's plus the n augmented flows' from the
+    settled state, each counted by the public integrator at periodic_orbit's tolerances."""
+    from planetherm.dynamics import integrate
+
+    zeta, force, omega = 0.1, 0.3, 1.2
+    system = duffing_system(zeta=zeta, gamma=0.0, force=force, omega=omega)
+    X = force / (1 - omega ** 2 + 2j * zeta * omega)
+    guess = np.array([X.real, -omega * X.imag])
+    orbit = periodic_orbit(system, guess, n_settle=1, rtol=1e-10, atol=1e-12)
+    assert orbit.converged and orbit.iterations == 1
+    kw = dict(rtol=1e-10, atol=1e-12)
+    settle = integrate(system.rhs, guess, (0.0, system.period), system.p, **kw)
+    ref = settle.nfev + sum(integrate(duffing_with_tangent, np.concatenate((settle.y_final, e)),
+                                      (0.0, system.period), system.p, **kw).nfev for e in np.eye(2))
+    assert orbit.nfev == ref
+    # the closed-form orbit, to one period's integration error at rtol 1e-10 (|y| < 1): below the
+    # Newton tolerance 1e-9
+    np.testing.assert_allclose(orbit.state, guess, rtol=0, atol=1e-9)
