@@ -110,3 +110,26 @@ def test_fourier_stiffness_enters_each_planet_at_its_own_phase():
         np.testing.assert_allclose(a, b, rtol=1e-10, atol=1e-12 * np.max(np.abs(b)))
     # the right-hand side writes nothing but its basis tail
     np.testing.assert_array_equal(p_four[:head.size], head)
+
+
+def test_fused_tangent_state_half_equals_the_rhs_with_te_on_both_meshes():
+    """planetary_tangent's first half is f(t, y) itself: the same mesh angles, stiffness and TE
+    (cosine and sine terms, two harmonics, on both meshes, distinct planet phases, friction on),
+    so it must equal planetary_rhs to round-off for any state and tangent."""
+    from planetherm.dynamics.model import planetary_tangent
+
+    base = dataclasses.replace(linear_parameters(), omega=0.8, friction_coefficient=0.05,
+                               sun_planet_phases=(0.0, 0.37, 0.71),
+                               planet_ring_phases=(0.13, 0.52, 0.88))
+    te = dict(transmission_error_cos_m=(0.9e-6, -0.3e-6), transmission_error_sin_m=(0.4e-6, 0.2e-6))
+    params = dataclasses.replace(base, sun_planet=dataclasses.replace(base.sun_planet, **te),
+                                 planet_ring=dataclasses.replace(base.planet_ring, **te))
+    p = pack_parameters(params)
+    rng = np.random.default_rng(9)
+    for t in (0.3, 7.9, 41.0):
+        y = static_state(params, p) + 0.3 * rng.standard_normal(8)
+        f = np.zeros(8)
+        planetary_rhs(t, y, p, f)
+        out = np.zeros(16)
+        planetary_tangent(t, np.concatenate([y, rng.standard_normal(8)]), p, out)
+        np.testing.assert_allclose(out[:8], f, rtol=1e-12, atol=1e-14 * np.max(np.abs(f)))
