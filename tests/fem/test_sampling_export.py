@@ -44,6 +44,10 @@ def test_profile_along_a_radial_line(solved):
 
 def test_points_outside_mesh(solved):
     heat, _ = solved
+    # points inside the body pass outside="raise" and give the closed form (P2 on a curved mesh)
+    r = np.linspace(A * 1.01, B * 0.99, 9)
+    inside = np.vstack([r * np.cos(0.3), r * np.sin(0.3)])
+    assert np.max(np.abs(heat.temperature(inside, outside="raise") - exact(r))) < 1e-3  # K
     with pytest.raises(ValueError, match="outside the mesh"):
         heat.temperature(np.array([[0.2], [0.0]]), outside="raise")
     with pytest.raises(ValueError, match="farther than"):
