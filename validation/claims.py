@@ -198,6 +198,18 @@ def check_t1(temperatures: Mapping[str, Sequence], tol_k: float = 0.0) -> ClaimR
     return _guard("T1", run)
 
 
+#: a fitted rise counts only above this share of the data's magnitude: the least-squares slope of
+#: exactly constant data is round-off of either sign (≈ 1e-16 of |y| per unit of x)
+RISE_RTOL = 1e-9
+
+
+def _rises(slope: float, x, y, sign: float = 1.0) -> bool:
+    """Whether the fitted slope is a real rise (``sign`` −1: a fall) over the range of ``x``:
+    sign · slope · (max x − min x) > RISE_RTOL · max |y|."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    return bool(sign * slope * float(np.ptp(x)) > RISE_RTOL * float(np.max(np.abs(y))))
+
+
 def _log_trend(x_rpm, series, r2_min):
     _arr("speed_rpm", x_rpm, min_len=3)  # two points always fit a curve exactly
     nums, bad = {}, []
@@ -206,7 +218,7 @@ def _log_trend(x_rpm, series, r2_min):
         falling_rate = decreasing_slope(x_rpm, y)
         nums[f"{name}_a"], nums[f"{name}_b_per_ln_rpm"], nums[f"{name}_r2"] = fit
         nums[f"{name}_slope_decreasing"] = falling_rate
-        if not (fit.slope > 0 and fit.r2 >= r2_min and falling_rate):
+        if not (_rises(fit.slope, np.log(np.asarray(x_rpm, float)), y) and fit.r2 >= r2_min and falling_rate):
             bad.append(f"{name} (b = {fit.slope:.3g}, R^2 = {fit.r2:.4f}, "
                        f"slope decreasing: {'yes' if falling_rate else 'no'})")
     if not nums:
@@ -215,7 +227,8 @@ def _log_trend(x_rpm, series, r2_min):
 
 
 def check_t2(speed_rpm, temperatures: Mapping[str, Sequence], r2_min: float = 0.98) -> ClaimResult:
-    """T2: ``T = a + b ln n`` with ``b > 0``, ``R^2 >= r2_min`` and falling secant slopes.
+    """T2: ``T = a + b ln n`` with ``b > 0`` (a rise above round-off, :func:`_rises`), ``R^2 >= r2_min``
+    and falling secant slopes.
 
     ``temperatures`` maps a series name (e.g. ``"sun_pitch"``) to T (K) over ``speed_rpm``.
     """
@@ -236,7 +249,7 @@ def _linear_trend(x, series, r2_min, sign):
     for name, y in series.items():
         fit = fit_linear(x, y)
         nums[f"{name}_a"], nums[f"{name}_b"], nums[f"{name}_r2"] = fit
-        if not (sign * fit.slope > 0 and fit.r2 >= r2_min):
+        if not (_rises(fit.slope, x, y, sign) and fit.r2 >= r2_min):
             bad.append(f"{name} (b = {fit.slope:.3g}, R^2 = {fit.r2:.4f})")
     if not nums:
         raise InsufficientData("series", {}, "at least one series")
@@ -244,7 +257,8 @@ def _linear_trend(x, series, r2_min, sign):
 
 
 def check_t3(torque_n_m, temperatures: Mapping[str, Sequence], r2_min: float = 0.99) -> ClaimResult:
-    """T3: temperatures linear in torque with positive slope and ``R^2 >= r2_min``."""
+    """T3: temperatures linear in torque with positive slope (a rise above round-off,
+    :func:`_rises`) and ``R^2 >= r2_min``."""
     def run():
         nums, bad = _linear_trend(torque_n_m, temperatures, r2_min, +1)
         if bad:

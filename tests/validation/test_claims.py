@@ -223,3 +223,11 @@ def test_n1_needs_three_omega_values():
     two points leave it inconclusive (too little data), not 'does not hold'."""
     r = cl.check_n1([0.5, 1.0], ["period-1", "chaotic"], [-0.1, 0.05])
     assert r.verdict == INCONCLUSIVE
+
+
+def test_a_flat_temperature_is_no_rise():
+    """T3 asks for a linear rise with torque, T2 for a logarithmic one with speed: an exactly
+    constant series fits perfectly (R² = 1 by the convention for exact data), and its fitted
+    slope is round-off of either sign (here +1.9e-16 K/(N·m) for T3), which is no rise."""
+    assert cl.check_t3(TORQUE, {"sun_pitch": 340.0 + 0 * TORQUE}).verdict == DOES_NOT_HOLD
+    assert cl.check_t2(RPM, {"sun_pitch": 340.0 + 0 * RPM}).verdict == DOES_NOT_HOLD

@@ -20,3 +20,23 @@ def test_empty_diagram_writes_a_labelled_file_with_its_scales(tmp_path):
         # b_c = the given half backlash (the default reference length, dynamics.parameters)
         assert float(ds["characteristic_length_m"]) == 47e-6
         assert all("units" in ds[k].attrs for k in list(ds.data_vars) + list(ds.coords))
+
+
+def test_half_backlash_of_a_diagram_is_planet_one_s(tmp_path):
+    """docs/outputs.md: ``half_backlash_m`` is the system's half backlash b of planet 1 and
+    ``half_backlash_dimensionless`` b/b_c; with a different b on every planet the file must carry
+    planet 1's (and b_c, set explicitly here, must divide it)."""
+    import dataclasses
+
+    case = planetherm.load_case()
+    p = planetary_parameters(case.gearset, case.material, sun_torque_n_m=100.0, half_backlash_m=47e-6)
+    sp = dataclasses.replace(p.sun_planet, half_backlash_m=(41e-6, 45e-6, 49e-6))
+    pr = dataclasses.replace(p.planet_ring, half_backlash_m=(31e-6, 35e-6, 39e-6))
+    p = dataclasses.replace(p, sun_planet=sp, planet_ring=pr, reference_length_m=50e-6)
+    one = BifurcationResult("omega", np.array([0.5]), "up", np.zeros((1, 2, 8)), np.array([-0.1]),
+                            np.array([-0.5]), ["period-1"], np.array([1]), np.zeros((1, 2), int),
+                            np.zeros((1, 2, 3)), tuple(f"y{i}" for i in range(8)))
+    path = write_netcdf(bifurcation_dataset(one, PlanetarySweep(p, "omega"), "omega_study"), tmp_path / "b.nc")
+    with xr.open_dataset(path, engine="h5netcdf") as ds:
+        np.testing.assert_allclose(ds["half_backlash_m"].values, [[41e-6, 31e-6]], rtol=1e-12)
+        np.testing.assert_allclose(ds["half_backlash_dimensionless"].values, [[0.82, 0.62]], rtol=1e-12)

@@ -187,3 +187,23 @@ def test_radial_profile_bins_and_area_mean_by_hand():
     heat = SimpleNamespace(temperature=lambda x: 300.0 + 1000.0 * x[0] + 2000.0 * x[1])
     # the polygonal annulus (n_theta nodes on each circle) has its centroid at the origin
     assert _area_mean(mesh, heat) == pytest.approx(300.0, abs=1e-9)
+
+
+def test_a_cached_chain_of_another_layout_is_computed_again(case, tmp_path):
+    """A cache entry under the chain's key whose flat form is of another layout (an old
+    chain_result_format) is not an error and not a result: the sweep treats it as a miss."""
+    from planetherm.case import OperatingPoint
+    from planetherm.validation.cache import Cache
+    from planetherm.validation.fields import FIELDS_STAGE
+    from planetherm.validation.thermal_sweep import CHAIN_VERSION, _cached, _inputs, field_key
+
+    cache = Cache(tmp_path)
+    op = OperatingPoint(case.sweeps.torque_speed_rad_per_s, case.sweeps.speed_torque_n_m)
+    settings = ChainSettings(size_factor=3.0)
+    key = cache.key("thermal_chain", _inputs(case, op, settings), version=CHAIN_VERSION)
+    cache.store("thermal_chain", key, {"chain_result_format": -1.0, "iterations": 3.0})
+    fields = cache.paths(FIELDS_STAGE, field_key(case, op, settings, cache))[1]
+    fields.parent.mkdir(parents=True, exist_ok=True)
+    fields.write_text("{}")            # the fields are there: only the layout is wrong
+    assert cache.load("thermal_chain", key) is not None
+    assert _cached(case, op, settings, cache) is None

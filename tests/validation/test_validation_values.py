@@ -172,3 +172,37 @@ def test_d1_reads_the_ring_flank_from_root_to_tip():
     flank = SimpleNamespace(radius_m=r, analytic_normal_displacement_m=an, fe_normal_displacement_m=fe)
     res = SimpleNamespace(gears={"ring": SimpleNamespace(loaded_flanks={"drive_flank": flank})})
     assert compare.d1_results(res).verdict == "holds"
+
+
+def test_model_rows_and_temperature_rows_by_hand():
+    """compare.model_rows: per flank the largest-magnitude FE displacement (µm) of plane stress,
+    plane strain, the 3D width mean and the 3D mid-plane (each its own array), and the plane
+    errors against 3D; model_temperature_rows: plane and 3D temperatures in °C and the plane's
+    difference as % of the 3D rise above the oil, 100 (T_plane − T_3D)/(T_3D − T_oil)."""
+    from types import SimpleNamespace
+
+    def result(width, mid, temps):
+        gears = {}
+        for g, name in compare._flanks():
+            fl = SimpleNamespace(fe_normal_displacement_m=np.asarray(width), fe_mid_plane_normal_displacement_m=np.asarray(mid))
+            gr = gears.setdefault(g, SimpleNamespace(loaded_flanks={}, fe3d_seconds=1.5,
+                                                     circle_temperature_k=lambda where, t=temps: t[where]))
+            gr.loaded_flanks[name] = fl
+        return SimpleNamespace(gears=gears)
+
+    t_plane = {"flank_mean": 360.0, "pitch": 355.0, "max": 370.0}
+    t_solid = {"flank_mean": 362.0, "pitch": 354.0, "max": 373.0}
+    stress = result([1e-6, -3e-6, 2e-6], [0.0, 0.0, 0.0], t_plane)
+    strain = result([1e-6, -4e-6, 2e-6], [0.0, 0.0, 0.0], t_plane)
+    solid = result([1e-6, -2.5e-6, 2e-6], [1e-6, 2.75e-6, -2e-6], t_solid)
+    for row in compare.model_rows(stress, strain, solid):
+        assert row[1:5] == pytest.approx([-3.0, -4.0, -2.5, 2.75], rel=1e-12)
+        assert row[5:7] == pytest.approx([20.0, 60.0], rel=1e-12)   # 100 · 0.5/2.5, 100 · 1.5/2.5
+        assert row[7] == 1.5
+    t_oil = 343.15
+    rows = compare.model_temperature_rows(stress, solid, t_oil)
+    assert len(rows) == 9
+    for row in rows:
+        where = {"loaded flanks": "flank_mean", "pitch circle": "pitch", "largest anywhere": "max"}[row[1]]
+        a, b = t_plane[where], t_solid[where]
+        assert row[2:] == pytest.approx([a - 273.15, b - 273.15, 100 * (a - b) / (b - t_oil)], rel=1e-12)
