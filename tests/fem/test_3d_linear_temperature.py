@@ -31,3 +31,16 @@ def test_free_body_with_a_linear_nodal_temperature_is_stress_free(steel):
     for i in range(3):
         np.testing.assert_allclose(eps[i], ref, rtol=0, atol=tol)
     assert np.max(np.abs(eps[3:])) < tol      # ε_yz, ε_xz, ε_xy
+
+
+def test_free_body_cooled_below_the_reference_contracts(steel):
+    """Uniform cooling ΔT = −40 K of a free body: u = α ΔT x exactly (no stress), the same closed
+    form as heating with the sign of ΔT (Timoshenko & Goodier §150)."""
+    mesh = extrude(unit_square_mesh(2, size=0.05), 0.02, 2)
+    dt = -40.0
+    sol = solve_thermoelastic(mesh, steel.reference_temperature_k + dt, steel, order=1)
+    eps = sol.strain(mesh.p[:, ::3])
+    a = steel.thermal_expansion_per_k
+    for i in range(3):
+        np.testing.assert_allclose(eps[i], a * dt, rtol=1e-8)
+    assert np.max(np.abs(eps[3:])) < 1e-8 * a * abs(dt)

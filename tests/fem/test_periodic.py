@@ -98,6 +98,22 @@ def test_free_sector_removes_only_the_rotation():
     assert np.abs(es.nodal_displacement - exact).max() <= 1e-9 * np.abs(exact).max()
 
 
+def test_free_sector_pin_reports_the_load_it_carries():
+    # The pin of a free sector only fixes the rotation: a self-equilibrated load (uniform
+    # heating) leaves it a round-off reaction; a tangential body force adds a net torque about
+    # the axis that nothing else can hold (statics), so the pin's reaction appears and grows in
+    # proportion to that torque (linear elasticity), on top of the same heating
+    sector = gear_mesh(GS, "sun", 3.0, sector=True)
+    per = Periodicity(2 * math.pi / 24, "cut_start", "cut_end")
+    free = fem.solve_thermoelastic(sector, 393.15, STEEL, periodicity=per, solver="direct")
+    assert free.pin_reaction_relative < 1e-11
+    rel = [fem.solve_thermoelastic(sector, 393.15, STEEL, periodicity=per, solver="direct",
+                                   body_force=lambda x, c=c: np.array([-x[1], x[0]]) * c).pin_reaction_relative
+           for c in (1e5, 2e5)]     # N/m³ per m of radius
+    assert rel[0] > 1e3 * free.pin_reaction_relative
+    assert rel[1] / rel[0] == pytest.approx(2.0, rel=1e-4)
+
+
 def test_periodicity_input_is_checked():
     with pytest.raises(InputError, match="angle_rad"):
         Periodicity(1.0, "cut_start", "cut_end")           # 2π/1 is not an integer count

@@ -119,3 +119,15 @@ def test_input_errors_name_the_field(ring, steel):
         solve_heat(ring, lambda T: 46.0 - T, heat_bcs())
     with pytest.raises(KeyError, match="unknown boundary 'rim'"):
         solve_thermoelastic(ring, 300.0, steel, fixed=["rim"])
+
+
+def test_release_cache_drops_what_solve_linear_kept():
+    """release_cache(cache): the kept AMG hierarchy (and PARDISO factors) leave the cache; a
+    missing or empty cache is a no-op."""
+    from planetherm.fem.solvers import release_cache
+
+    cache = {"hierarchy": object(), "other": 1}
+    release_cache(cache)
+    assert "hierarchy" not in cache and cache == {"other": 1}
+    release_cache(None)
+    release_cache({})
