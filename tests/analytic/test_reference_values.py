@@ -1,7 +1,9 @@
 """Hand-worked values for analytic formulas that the sampled mutation campaign (docs/testing.md)
 found unchecked: Péclet number, Maxwell mist conductivity, the parallel root correction, the hot
-half backlash, the transmission-error mean and the input checks. Each reference is computed here
-from the published formula, not from the code under test.
+half backlash, the transmission-error mean and the input checks; from the seed-17 sample the
+slide-to-roll ratio, Dorfman's disc coefficient for m ≠ 2, the default mist, the load sharing of
+many pairs and at an integer contact ratio, the flux span and the stiffness load share. Each
+reference is computed here from the published formula, not from the code under test.
 """
 import math
 
@@ -169,3 +171,97 @@ def test_positive_refuses_zero():
         an.theoretical_single_stiffness(0, 36)
     # nonnegative() accepts the same zero
     assert float(an._common.nonnegative("x", 0.0)) == 0.0
+
+
+def test_slide_to_roll_ratio_by_hand():
+    """SRR = 2 v_s/v_Σ (model.md §1). u_1 = 10 rad/s · 10 mm = 0.1 m/s, u_2 = 5 rad/s · 30 mm =
+    0.15 m/s: v_s = 0.05, v_Σ = 0.25, SRR = 0.4; with no rolling at all (ρ = 0) it is 0."""
+    v = an.contact_speeds([0.0, 1.0], 10.0, -5.0, [0.01, 0.0], [0.03, 0.0])
+    np.testing.assert_allclose(v.sum, [0.25, 0.0], rtol=1e-14, atol=0)
+    np.testing.assert_allclose(v.slide_to_roll, [0.4, 0.0], rtol=1e-14, atol=0)
+
+
+def test_laminar_disc_htc_with_an_isothermal_wall_is_dorfmans():
+    """Dorfman (1963), free rotating disc, wall excess ∝ r^m: h = 0.308 k (m + 2)^0.5 Pr^0.5 (ω/ν)^0.5.
+    For an isothermal wall (m = 0) by hand: k = 0.03, Pr = 2e-5·1000/0.03 = 2/3, ν = 2e-5 m²/s,
+    ω = 100 rad/s: h = 0.308 · 0.03 · √2 · √(2/3) · √(5e6). The default m = 2 gives √4."""
+    f = _fluid(0.03, rho=1.0, mu=2e-5, cp=1000.0)
+    h0 = 0.308 * 0.03 * math.sqrt(2.0) * math.sqrt(2.0 / 3.0) * math.sqrt(100.0 / 2e-5)
+    assert an.disc_htc_laminar(100.0, f, wall_exponent=0.0) == pytest.approx(h0, rel=1e-13)
+    assert an.disc_htc_laminar(100.0, f, wall_exponent=1.0) == pytest.approx(h0 * math.sqrt(1.5), rel=1e-13)
+    assert an.disc_htc_laminar(100.0, f) == pytest.approx(h0 * math.sqrt(2.0), rel=1e-13)
+
+
+def test_default_mist_is_an_oil_air_mixture(case):
+    """fluid_properties('mist') without a fraction is a mist by the volume rule (model.md §4):
+    ρ = φρ_o + (1−φ)ρ_a, μ and k volume-weighted, ρc_p volume-weighted, for one φ with 0 < φ < 1
+    (read back from ρ)."""
+    t = 350.0
+    oil, air = an.oil_properties(case.lubricant, t), an.air_properties(t)
+    mist = an.fluid_properties("mist", t, case.lubricant)
+    phi = (mist.density_kg_per_m3 - air.density_kg_per_m3) / (oil.density_kg_per_m3 - air.density_kg_per_m3)
+    assert 0.0 < phi < 1.0
+    assert mist.dynamic_viscosity_pa_s == pytest.approx(
+        phi * oil.dynamic_viscosity_pa_s + (1 - phi) * air.dynamic_viscosity_pa_s, rel=1e-12)
+    assert mist.conductivity_w_per_m_k == pytest.approx(
+        phi * oil.conductivity_w_per_m_k + (1 - phi) * air.conductivity_w_per_m_k, rel=1e-12)
+    assert mist.density_kg_per_m3 * mist.specific_heat_j_per_kg_k == pytest.approx(
+        phi * oil.density_kg_per_m3 * oil.specific_heat_j_per_kg_k
+        + (1 - phi) * air.density_kg_per_m3 * air.specific_heat_j_per_kg_k, rel=1e-12)
+
+
+def test_static_load_sharing_of_many_pairs_by_hand():
+    """Σ_j k_j max(x + e_j, 0) = F for any number of pairs: 300 unit springs (more than the 256
+    small integers CPython keeps as single objects), e_j = −j d, all loaded:
+    x = (F + d n(n − 1)/2)/n; F = n · 1 µm, d = 1 nm: x = 1 µm + 149.5 nm, and x + e_299 > 0."""
+    n, d = 300, 1e-9
+    k = np.ones((n, 1))
+    e = -d * np.arange(n, dtype=float)[:, None]
+    x = an.static_load_sharing(k, e, n * 1e-6)
+    assert float(x[0]) == pytest.approx(1e-6 + 149.5e-9, rel=1e-12)
+
+
+def test_te_at_an_integer_contact_ratio_counts_the_pair_leaving_at_e(case, materials, monkeypatch):
+    """ε_α = 1 exactly (a stand-in geometry with s_E = s_A + p_b): at φ = 0 one pair enters at A
+    while the other leaves at E, so two pairs are in contact; for φ > 0 only one. Sun 1 K hotter,
+    planet and carrier cold, equal shares: e_j = ε s_j and with n pairs in contact
+    e_T = ε(s_A + (φ + (n − 1)/2) p_b) (analytic/transmission_error.py): ε(s_A + p_b/2) at φ = 0
+    and at φ = 1/2, ε(s_A + p_b/4) at φ = 1/4. As in the sawtooth tests, e_j = ε s_j holds to
+    O(ε) relative (measured ≤ 1e-11 Δp_b): tolerance 1e-9 Δp_b, Δp_b = ε p_b (a missed pair
+    would be off by Δp_b/2)."""
+    import dataclasses
+    import types
+
+    from planetherm.analytic import transmission_error as te_mod
+    from planetherm.geometry import mesh_geometry
+
+    g = mesh_geometry(case.gearset, "sun_planet")
+    pb = g.base_pitch_m
+    g1 = dataclasses.replace(g, s_b_m=g.s_a_m, s_d_m=g.s_a_m + pb, s_e_m=g.s_a_m + pb, contact_ratio=1.0)
+    monkeypatch.setattr(te_mod, "geometry", types.SimpleNamespace(mesh_geometry=lambda gs, mesh: g1))
+    eps = materials["sun"].thermal_expansion_per_k * 1.0
+    te = an.thermal_transmission_error(case.gearset, "sun_planet", materials, {"sun": 1.0, "planet": 0.0, "ring": 0.0},
+                                       100.0, load_sharing="equal", n_phase=4, harmonics=1)
+    expect = eps * (g.s_a_m + np.array([0.5, 0.25, 0.5, 0.75]) * pb)
+    np.testing.assert_allclose(te.transmission_error_m, expect, rtol=0, atol=1e-9 * eps * pb)
+    assert np.isfinite(te.pair_approach_m[1, 0]) and np.isnan(te.pair_approach_m[1, 1:]).all()
+
+
+def test_flank_heat_flux_spans_the_active_profile_to_the_tip(case, materials):
+    """The FE datum q̄(r) runs from the start of active profile to the tip (contact.py): for the
+    sun and the planet on the sun–planet mesh radius_max_m is the tip radius r_a = m(z/2 + h_a*)
+    (ISO 21771, x = 0): 26 mm and 38 mm. The samples stop 1e-9 p_b inside E (resp. A) and
+    dr/ds = s/r < 1: tolerance 1e-9 p_b."""
+    pb = math.pi * 2e-3 * math.cos(math.radians(20.0))
+    q = an.flank_heat_fluxes(case.gearset, materials, case.lubricant, 300.0, 100.0, n_per_segment=4)
+    assert q[("sun", "sun_planet")].radius_max_m == pytest.approx(2e-3 * (24 / 2 + 1.0), abs=1e-9 * pb)
+    assert q[("planet", "sun_planet")].radius_max_m == pytest.approx(2e-3 * (36 / 2 + 1.0), abs=1e-9 * pb)
+
+
+def test_stiffness_load_share_on_d_e_by_hand():
+    """'stiffness' share X(s) = k(s)/(k(s) + k(s ∓ p_b)) (model.md §2). A = 0, B = 0.6, D = 1, E = 1.6
+    (p_b = 1), k(s) = 2 + s: at s = 1.3 (D–E) the companion is at 0.3, X = 3.3/5.6; at s = 0.3
+    (A–B) X = 2.3/5.6; the two shares of the same instant add to 1."""
+    x = an.load_share([0.3, 0.8, 1.3], 0.0, 0.6, 1.0, 1.6, "stiffness", pair_stiffness=lambda s: 2.0 + np.asarray(s))
+    np.testing.assert_allclose(x, [2.3 / 5.6, 1.0, 3.3 / 5.6], rtol=1e-14)
+    assert x[0] + x[2] == pytest.approx(1.0, rel=1e-14)
