@@ -128,3 +128,12 @@ def test_zero_one_test_equals_the_one_c_at_a_time_definition():
                rng.standard_normal(200), np.ones(120))
     for x in signals:
         assert zero_one_test(x) == pytest.approx(_zero_one_loop(x), abs=1e-12)
+
+
+def test_chaos_needs_an_lle_that_exceeds_the_tolerance():
+    """classify_motion: a non-periodic sequence is chaotic only if its LLE per forcing period
+    *exceeds* lle_tol (docstring); exactly at the tolerance it is quasi-periodic."""
+    x = np.cos(2 * np.pi * np.sqrt(2) * np.arange(400))   # irrational rotation: never repeats
+    at = classify_motion(x, 0.01, period=1.0, lle_tol=0.01)
+    above = classify_motion(x, 0.0101, period=1.0, lle_tol=0.01)
+    assert at.kind == "quasi-periodic" and above.kind == "chaotic"

@@ -133,3 +133,83 @@ def test_fused_tangent_state_half_equals_the_rhs_with_te_on_both_meshes():
         out = np.zeros(16)
         planetary_tangent(t, np.concatenate([y, rng.standard_normal(8)]), p, out)
         np.testing.assert_allclose(out[:8], f, rtol=1e-12, atol=1e-14 * np.max(np.abs(f)))
+
+
+def _phased_fourier_set(kind="fourier"):
+    """linear_parameters with distinct planet phases, friction, two-harmonic TE and a
+    20-harmonic stiffness on both meshes, as a Fourier series or as a 401-point sampled table."""
+    from planetherm.dynamics import MeshStiffness
+
+    base = dataclasses.replace(linear_parameters(), omega=0.9, friction_coefficient=0.05,
+                               sun_planet_phases=(0.0, 0.31, 0.62),
+                               planet_ring_phases=(0.17, 0.49, 0.83))
+    rng = np.random.default_rng(5)
+    h = np.arange(1, 21)
+    meshes = []
+    for mesh in (base.sun_planet, base.planet_ring):
+        k0 = mesh.stiffness.mean
+        st = MeshStiffness.fourier(k0, 0.1 * k0 * rng.standard_normal(20) / h,
+                                   0.1 * k0 * rng.standard_normal(20) / h)
+        if kind == "sampled":
+            ph = np.linspace(0.0, 1.0, 401)
+            st = MeshStiffness.sampled(tuple(ph), tuple(st(ph)))
+        meshes.append(dataclasses.replace(mesh, stiffness=st, transmission_error_cos_m=(1e-6, 0.3e-6),
+                                          transmission_error_sin_m=(0.5e-6, -0.2e-6)))
+    return dataclasses.replace(base, sun_planet=meshes[0], planet_ring=meshes[1])
+
+
+def test_jacobian_of_a_phased_fourier_set_matches_finite_differences():
+    """planetary_jacobian on a freshly packed vector (its harmonic basis not yet filled by any
+    right-hand side call) against central differences of planetary_rhs, for distinct planet
+    phases on both meshes: every planet's phase and its own stiffness harmonics must enter J."""
+    from planetherm.dynamics.model import planetary_jacobian
+
+    params = _phased_fourier_set()
+    rng = np.random.default_rng(4)
+    y0 = static_state(params, pack_parameters(params))
+    # states near equilibrium and states spread over the backlash, some of whose meshes then lie
+    # within a TE amplitude of a backlash boundary (where J's dead-zone slope depends on e)
+    for t, spread in [(0.3, 0.05), (5.1, 0.05)] + [(0.37 * k, 1.5) for k in range(60)]:
+        p = pack_parameters(params)
+        y = y0 + spread * rng.standard_normal(8)
+        J = np.zeros((8, 8))
+        planetary_jacobian(t, y, p, J)
+        Jn = np.zeros((8, 8))
+        for k in range(8):
+            e = np.zeros(8)
+            e[k] = 1e-7
+            a, b = np.zeros(8), np.zeros(8)
+            planetary_rhs(t, y + e, p, a)
+            planetary_rhs(t, y - e, p, b)
+            Jn[:, k] = (a - b) / 2e-7
+        np.testing.assert_allclose(J, Jn, rtol=0, atol=1e-6 * np.max(np.abs(Jn)))
+
+
+def test_mesh_quantities_of_a_sampled_stiffness_are_the_table():
+    """mesh_quantities (the per-mesh κ used for energies, friction power and the report) on a
+    sampled stiffness table with distinct planet phases: κ_i(t) = MeshStiffness(φ_i) with
+    φ_i = Ωt/2π − γ_i, the table's own linear interpolation (np.interp)."""
+    from planetherm.dynamics import mesh_quantities
+
+    params = _phased_fourier_set("sampled")
+    p = pack_parameters(params)
+    t = np.linspace(0.0, 3 * params.mesh_period, 61)
+    Y = np.tile(static_state(params, p), (t.size, 1))
+    mq = mesh_quantities(p, t, Y)
+    kbar = params.reference_stiffness
+    for j, (mesh, gam) in enumerate(((params.sun_planet, params.sun_planet_phases),
+                                     (params.planet_ring, params.planet_ring_phases))):
+        for i in range(3):
+            phi = np.mod(params.omega * t / (2 * math.pi) - gam[i], 1.0)
+            want = np.interp(phi, mesh.stiffness.phases, mesh.stiffness.values_n_per_m) / kbar
+            np.testing.assert_allclose(mq.stiffness_all[j][:, i], want, rtol=1e-10)
+
+
+def test_nominal_velocities_by_hand():
+    """u' = r_bc ω_c/(b_c ω_n) with ω_c = ω_m/z_r and ω_m = Ω ω_n, so u' = r_bc Ω/(z_r b_c); the
+    sun, planet and carrier line-of-action speeds are (2, 1, 1) u' (model.md §9)."""
+    from planetherm.dynamics.model import nominal_velocities
+
+    params = dataclasses.replace(linear_parameters(), omega=0.9)
+    u = params.carrier_base_radius_m * 0.9 / (params.z_ring * params.reference_length)
+    assert nominal_velocities(params) == pytest.approx((2 * u, u, u), rel=1e-14)
