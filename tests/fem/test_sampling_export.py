@@ -64,3 +64,12 @@ def test_vtu_and_xdmf_export(solved, tmp_path):
     assert np.allclose(m.point_data["u"][:, :2].T, elastic.nodal_displacement)
     p2 = write_xdmf(tmp_path / "gear.xdmf", heat=heat, elastic=elastic)
     assert np.allclose(meshio.read(p2).point_data["T"], heat.nodal_temperature)
+
+
+@pytest.mark.parametrize("shape", [(3, 4), (2,), (2, 0)])
+def test_sampling_refuses_points_that_are_not_two_by_n(solved, shape):
+    """sample_along takes points as (2, N), N >= 1: 3D points, a flat pair or no points get the
+    clear error naming the expected and the given shape, not a failure deep inside."""
+    heat, _ = solved
+    with pytest.raises(ValueError, match=r"points must have shape \(2, N\)"):
+        sample_along(heat, np.zeros(shape))
