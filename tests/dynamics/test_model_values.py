@@ -67,13 +67,11 @@ def test_mesh_phases_enter_as_time_shifts():
         assert np.max(np.abs(d - a)) > 1e-4 * np.max(np.abs(a))   # the phases do act
 
 
-def test_fourier_stiffness_enters_each_planet_at_its_own_phase():
-    """A 20-harmonic Fourier mesh stiffness (the run's chain stiffness) in planetary_rhs against
-    the same stiffness given as a sampled table (the piecewise-linear path, no Fourier code)
-    whose nodes include every planet's phase φ_i = Ωt/2π − γ_i at the instant tested, with
-    values from MeshStiffness.__call__ (numpy cos/sin of every harmonic): linear interpolation
-    is exact at a node, so the two right-hand sides agree to round-off. Distinct planet phases
-    on both meshes, friction and TE on, so a wrong phase rotation of any harmonic shows."""
+def _phased_fourier_set(kind="fourier", te_cos=(1e-6, 0.3e-6), te_sin=(0.5e-6, -0.2e-6),
+                        damping_ratio=None):
+    """linear_parameters with distinct planet phases, friction, a TE and a 20-harmonic stiffness
+    on both meshes, as a Fourier series or as a 401-point sampled table; k̄ fixed to the sun–planet
+    mean (a sampled table's trapezoid mean only approximates the series' mean)."""
     from planetherm.dynamics import MeshStiffness
 
     base = dataclasses.replace(linear_parameters(), omega=0.9, friction_coefficient=0.05,
@@ -86,12 +84,29 @@ def test_fourier_stiffness_enters_each_planet_at_its_own_phase():
         k0 = mesh.stiffness.mean
         st = MeshStiffness.fourier(k0, 0.1 * k0 * rng.standard_normal(20) / h,
                                    0.1 * k0 * rng.standard_normal(20) / h)
-        # no damping: its coefficient is set from the stiffness's cycle mean, which the table's
-        # trapezoid mean only approximates; k̄ fixed for the same reason
-        meshes.append(dataclasses.replace(mesh, stiffness=st, transmission_error_cos_m=(1e-6,),
-                                          transmission_error_sin_m=(0.5e-6,), damping_ratio=0.0))
-    four = dataclasses.replace(base, sun_planet=meshes[0], planet_ring=meshes[1],
+        if kind == "sampled":
+            ph = np.linspace(0.0, 1.0, 401)
+            st = MeshStiffness.sampled(tuple(ph), tuple(st(ph)))
+        extra = {} if damping_ratio is None else {"damping_ratio": damping_ratio}
+        meshes.append(dataclasses.replace(mesh, stiffness=st, transmission_error_cos_m=te_cos,
+                                          transmission_error_sin_m=te_sin, **extra))
+    return dataclasses.replace(base, sun_planet=meshes[0], planet_ring=meshes[1],
                                reference_stiffness_n_per_m=meshes[0].stiffness.mean)
+
+
+def test_fourier_stiffness_enters_each_planet_at_its_own_phase():
+    """A 20-harmonic Fourier mesh stiffness (the run's chain stiffness) in planetary_rhs against
+    the same stiffness given as a sampled table (the piecewise-linear path, no Fourier code)
+    whose nodes include every planet's phase φ_i = Ωt/2π − γ_i at the instant tested, with
+    values from MeshStiffness.__call__ (numpy cos/sin of every harmonic): linear interpolation
+    is exact at a node, so the two right-hand sides agree to round-off. Distinct planet phases
+    on both meshes, friction and TE on, so a wrong phase rotation of any harmonic shows."""
+    from planetherm.dynamics import MeshStiffness
+
+    # no damping: its coefficient is set from the stiffness's cycle mean, which the table's
+    # trapezoid mean only approximates
+    four = _phased_fourier_set(te_cos=(1e-6,), te_sin=(0.5e-6,), damping_ratio=0.0)
+    rng = np.random.default_rng(5)
     p_four = pack_parameters(four)
     head = p_four[:int(p_four[28])].copy()   # the basis tail after it is scratch
     y = static_state(four, p_four) + 0.05 * rng.standard_normal(8)
@@ -133,29 +148,6 @@ def test_fused_tangent_state_half_equals_the_rhs_with_te_on_both_meshes():
         out = np.zeros(16)
         planetary_tangent(t, np.concatenate([y, rng.standard_normal(8)]), p, out)
         np.testing.assert_allclose(out[:8], f, rtol=1e-12, atol=1e-14 * np.max(np.abs(f)))
-
-
-def _phased_fourier_set(kind="fourier"):
-    """linear_parameters with distinct planet phases, friction, two-harmonic TE and a
-    20-harmonic stiffness on both meshes, as a Fourier series or as a 401-point sampled table."""
-    from planetherm.dynamics import MeshStiffness
-
-    base = dataclasses.replace(linear_parameters(), omega=0.9, friction_coefficient=0.05,
-                               sun_planet_phases=(0.0, 0.31, 0.62),
-                               planet_ring_phases=(0.17, 0.49, 0.83))
-    rng = np.random.default_rng(5)
-    h = np.arange(1, 21)
-    meshes = []
-    for mesh in (base.sun_planet, base.planet_ring):
-        k0 = mesh.stiffness.mean
-        st = MeshStiffness.fourier(k0, 0.1 * k0 * rng.standard_normal(20) / h,
-                                   0.1 * k0 * rng.standard_normal(20) / h)
-        if kind == "sampled":
-            ph = np.linspace(0.0, 1.0, 401)
-            st = MeshStiffness.sampled(tuple(ph), tuple(st(ph)))
-        meshes.append(dataclasses.replace(mesh, stiffness=st, transmission_error_cos_m=(1e-6, 0.3e-6),
-                                          transmission_error_sin_m=(0.5e-6, -0.2e-6)))
-    return dataclasses.replace(base, sun_planet=meshes[0], planet_ring=meshes[1])
 
 
 def test_jacobian_of_a_phased_fourier_set_matches_finite_differences():
