@@ -334,7 +334,7 @@ def check_b1(profiles: Mapping[str, tuple], expected_m: Mapping[str, float],
             nums.update({f"{mesh}_s_max_m": s_max, f"{mesh}_s_max_fraction": frac,
                          f"{mesh}_s_expected_m": expected_m[mesh], f"{mesh}_trend_m_per_m": trend,
                          f"{mesh}_max_near_expected": near})
-            if trend <= 0:
+            if not _rises(trend, s, dj):
                 fails.append(f"{mesh} does not grow along the LOA (slope {trend:.3g})")
             if not near:
                 fails.append(f"{mesh} maximum at s = {s_max:.4g} m, expected {expected_m[mesh]:.4g}"

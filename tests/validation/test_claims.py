@@ -231,3 +231,7 @@ def test_a_flat_temperature_is_no_rise():
     slope is round-off of either sign (here +1.9e-16 K/(N·m) for T3), which is no rise."""
     assert cl.check_t3(TORQUE, {"sun_pitch": 340.0 + 0 * TORQUE}).verdict == DOES_NOT_HOLD
     assert cl.check_t2(RPM, {"sun_pitch": 340.0 + 0 * RPM}).verdict == DOES_NOT_HOLD
+    # B1's "Δj grows along the line of action": a constant Δj does not grow, wherever its maximum
+    s = np.linspace(0.0, 0.01, 21)
+    flat = cl.check_b1({"SP": (s, 2e-6 + 0 * s)}, {"SP": 0.0}, 0.02)
+    assert flat.verdict == DOES_NOT_HOLD and "does not grow" in flat.evidence
