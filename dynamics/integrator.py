@@ -241,14 +241,6 @@ def _initial_step(f, jac, mode, t, y, p, k1, ytmp, kout, xa, xb, da, db, J, rtol
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
-def _rms(v):
-    s = 0.0
-    for i in range(v.size):
-        s += v[i] * v[i]
-    return np.sqrt(s / v.size)
-
-
-@numba.njit(cache=True, error_model="numpy", inline="always")
 def _dense_coefficients(k1, k3, k4, k5, k6, k7, Q):
     """Coefficients of scipy's 4th-order continuous extension on the current step."""
     for i in range(k1.size):
@@ -285,7 +277,6 @@ def _dopri_core(f, jac, mode, t0, t1, y, p, rtol, atol, h, max_step, sw_period, 
     k7 = np.empty(n_all)
     ytmp = np.empty(n_all)
     ynew = np.empty(n_all)
-    err = np.empty(n_all)
     Q = np.empty((n_all, 4))
     eps = 2.220446049250313e-16
     ne = n_all if (n_err <= 0 or n_err > n_all) else n_err

@@ -609,9 +609,9 @@ def planetary_switching(t, y, p, out):
     them crosses zero; only the first 2N + 2 entries of ``y`` (the state) are read."""
     n = int(p[0])
     om = p[1]
-    s_off, s_m, s_kind, s_foff, s_nf = int(p[9]), int(p[10]), int(p[11]), int(p[12]), int(p[13])
+    s_off, s_m, s_kind, s_foff = int(p[9]), int(p[10]), int(p[11]), int(p[12])
     s_toff, s_nt, s_pl, s_nb = int(p[14]), int(p[15]), int(p[16]), int(p[17])
-    r_off, r_m, r_kind, r_foff, r_nf = int(p[19]), int(p[20]), int(p[21]), int(p[22]), int(p[23])
+    r_off, r_m, r_kind, r_foff = int(p[19]), int(p[20]), int(p[21]), int(p[22])
     r_toff, r_nt, r_pl, r_nb = int(p[24]), int(p[25]), int(p[26]), int(p[27])
     cyc = om * t * 0.15915494309189535
     # one cos/sin pair per call: each mesh's angle 2π(cyc − γ) by the addition theorem
@@ -699,10 +699,10 @@ def mesh_quantities(packed, t, Y) -> MeshQuantities:
 # --------------------------------------------------------------------------------------------
 def static_state(params: PlanetaryParameters, packed=None):
     """Dimensionless state of static equilibrium under mean stiffness (all meshes loaded, no TE):
-    a good initial condition. δ̄_s = F̄_s/κ̄_s + b̄_s per sun–planet mesh, δ̄_r likewise."""
+    a good initial condition. δ̄_s = F̄_s/κ̄_s + b̄_s per sun–planet mesh, δ̄_r likewise.
+    ``packed`` is not needed (the state follows from ``params`` alone) and is ignored."""
     n = params.n_planets
-    p = pack_parameters(params) if packed is None else packed
-    kbar, bc = params.reference_stiffness, params.reference_length
+    bc = params.reference_length
     f_sp = params.sun_torque_n_m / (params.sun_planet.base_radius_1_m * n)  # N per mesh
     y = np.zeros(2 * (n + 1))
     b_sp = params.sun_planet.backlash_per_planet(n) / bc
