@@ -131,7 +131,7 @@ def sector_rows(sector, full) -> list[list]:
     for key, get in SECTOR_KEYS:
         a, b = np.asarray(get(sector), dtype=float), np.asarray(get(full), dtype=float)
         if a.ndim:  # per-position arrays: the largest magnitude and the largest difference
-            va, vb = float(a[np.argmax(np.abs(a))]), float(b[np.argmax(np.abs(b))])
+            va, vb = largest_magnitude(a), largest_magnitude(b)
             diff = float(np.max(np.abs(a - b)) / max(np.max(np.abs(b)), 1e-300))
             key = f"max |{key}|"
         else:
@@ -152,8 +152,8 @@ MODEL_TITLES = {**FLANK_TITLES, ("ring", "drive_flank"): "ring"}
 def _flank_max(res, g, name, mid_plane=False):
     """The signed FE flank-normal displacement of largest magnitude along the flank (m)."""
     fl = _flank(res, g, name)
-    v = np.asarray(fl.fe_mid_plane_normal_displacement_m if mid_plane else fl.fe_normal_displacement_m)
-    return float(v[np.argmax(np.abs(v))])
+    return largest_magnitude(np.asarray(fl.fe_mid_plane_normal_displacement_m if mid_plane
+                                        else fl.fe_normal_displacement_m))
 
 
 def plane_vs_3d(stress, strain, solid) -> dict:
