@@ -59,28 +59,37 @@ def _key(mutation) -> str:
     return f"{mutation.module_path}:{mutation.operator_name}:{mutation.occurrence}"
 
 
-def _sample_config(package: str, sessions: Path, seed: int | None, size: int | None) -> Path:
+def _sample_config(package: str, sessions: Path, seed: int | None, size: int | None,
+                   covered: Path | None = None) -> Path:
     """The package's config, or a copy in ``sessions`` with another sample seed or size (a fresh
-    sample of the same frame, e.g. to score tests written for an earlier sample's survivors)."""
+    sample of the same frame, e.g. to score tests written for an earlier sample's survivors), or
+    with the covering-tests command (``tools/cr_covered_tests.py``; the package's command is its
+    fallback)."""
     cfg = CONFIGS / f"{package}.toml"
-    if seed is None and size is None:
+    if seed is None and size is None and covered is None:
         return cfg
     import tomli_w
 
     data = tomllib.loads(cfg.read_text())
     sample = data["cosmic-ray"]["filters"]["sample"]
     sample.update({k: v for k, v in (("seed", seed), ("size", size)) if v is not None})
+    if covered is not None:
+        cr = data["cosmic-ray"]
+        cr["test-command"] = (f"python {ROOT / 'tools' / 'cr_covered_tests.py'} run {covered.resolve()} -- "
+                              + cr["test-command"])
     out = sessions / f"{package}.toml"
     out.write_text(tomli_w.dumps(data))
     return out
 
 
-def run(packages, sessions: Path, seed: int | None = None, size: int | None = None) -> None:
+def run(packages, sessions: Path, seed: int | None = None, size: int | None = None,
+        covered: Path | None = None) -> None:
     """Initialise, filter, sample and execute one Cosmic Ray session per package (``seed``,
-    ``size``: override the config's sample)."""
+    ``size``: override the config's sample; ``covered``: a line-to-tests map of
+    ``tools/cr_covered_tests.py``, to run only the tests that execute each mutant)."""
     sessions.mkdir(parents=True, exist_ok=True)
     for package in packages:
-        cfg, db = _sample_config(package, sessions, seed, size), _session(sessions, package)
+        cfg, db = _sample_config(package, sessions, seed, size, covered), _session(sessions, package)
         for cmd in (["cosmic-ray", "init", "--force", str(cfg), str(db)],
                     ["cr-filter-operators", str(db), str(cfg)],
                     [sys.executable, str(ROOT / "tools" / "cr_sample_filter.py"), str(db), str(cfg)],
@@ -176,6 +185,8 @@ def main(argv=None) -> int:
     p.add_argument("packages", nargs="*", default=list(PACKAGES))
     p.add_argument("--seed", type=int, help="sample seed (default: the config's)")
     p.add_argument("--size", type=int, help="sample size per package (default: the config's)")
+    p.add_argument("--covered", type=Path, help="line-to-tests map (tools/cr_covered_tests.py build): run only "
+                   "the default-suite tests that execute the mutated line, the package's command otherwise")
     p = sub.add_parser("recheck")
     p.add_argument("package")
     p.add_argument("--command", help="test command (default: the package's own, from its config)")
@@ -188,7 +199,7 @@ def main(argv=None) -> int:
     p.add_argument("target", type=Path)
     a = ap.parse_args(argv)
     if a.cmd == "run":
-        run(a.packages, a.sessions, a.seed, a.size)
+        run(a.packages, a.sessions, a.seed, a.size, a.covered)
     elif a.cmd == "recheck":
         cfg = tomllib.loads((CONFIGS / f"{a.package}.toml").read_text())["cosmic-ray"]
         recheck(a.package, a.sessions, a.command or cfg["test-command"], a.timeout or float(cfg["timeout"]),

@@ -172,3 +172,21 @@ def test_first_evaluation_is_at_t0_when_a_switch_is_near(method):
     exact = 2.0 / 3.0 * ((np.array([0.5, 2.0]) + 0.25) ** 1.5 - 0.125)
     assert sol.success
     np.testing.assert_allclose(sol.y[:, 0], exact, rtol=0, atol=sol.naccepted * (1e-12 + 1e-10 * exact[-1]))
+
+
+@ode_function
+def undefined_after_half(t, y, p, d):
+    """y' = 1 for t ≤ 1/2 and NaN after: a vector field that stops existing at t = 1/2."""
+    d[0] = 1.0 if t <= 0.5 else np.nan
+
+
+@pytest.mark.parametrize("method", ["rk45", "dop853"])
+def test_a_field_that_turns_non_finite_stops_with_the_non_finite_status(method):
+    """Every step across t = 1/2 has a non-finite error estimate, so the step halves down to the
+    minimum step and the solver stops with status 3 ("non-finite"), not 0, keeping the last
+    accepted state: y = t there (the exact solution up to 1/2), so 0 < y_final ≤ 1/2."""
+    sol = integrate(undefined_after_half, [0.0], (0.0, 1.0), None, method=method)
+    assert sol.status == 3 and not sol.success
+    assert "non-finite" in sol.message
+    assert 0.4 < sol.y_final[0] <= 0.5 + 1e-12
+    assert sol.nrejected > 10  # the halvings down to the minimum step

@@ -222,3 +222,12 @@ def test_periodic_orbit_counts_the_settling_flow_and_the_monodromy():
     # the closed-form orbit, to one period's integration error at rtol 1e-10 (|y| < 1): below the
     # Newton tolerance 1e-9
     np.testing.assert_allclose(orbit.state, guess, rtol=0, atol=1e-9)
+
+
+def test_an_exact_periodic_orbit_converges_at_zero_tolerance():
+    """The documented test is ‖P^k(y) − y‖∞ ≤ tol·max(1, ‖y‖∞), with ≤: the unforced damped
+    oscillator's rest state is a fixed point of the flow in exact arithmetic (every stage of the
+    integrator is 0), so its residual is exactly 0 and it is a converged orbit even at tol = 0."""
+    orbit = periodic_orbit(duffing_system(zeta=0.05, gamma=0.0, force=0.0, omega=1.0), [0.0, 0.0], tol=0.0)
+    assert orbit.residual == 0.0
+    assert orbit.converged

@@ -111,3 +111,34 @@ def test_mid_plane_does_not_depend_on_the_node_order_of_the_tetrahedra():
     b = fields.mid_plane({"g": (pts, shuffled, data)})["g"][1]
     assert len(a) == len(b) > 0
     np.testing.assert_array_equal(np.unique(np.sort(a, axis=1), axis=0), np.unique(np.sort(b, axis=1), axis=0))
+
+
+def test_3d_sector_copies_turn_the_whole_stress_tensor_and_keep_z():
+    """3D copies: the tetrahedron's points and the displacement turn about z (u_z unchanged), the
+    full stress tensor turns as σ' = R σ Rᵀ with R the 3 × 3 rotation about z (so σ_zz, and
+    (σ_xz, σ_yz) turning as a vector), by hand here with an arbitrary tensor; T is a scalar."""
+    rng = np.random.default_rng(3)
+    p = np.array([[0.02, 0.001, 0.0], [0.021, 0.0, 0.0], [0.02, -0.001, 0.005], [0.022, 0.0005, 0.01]])
+    tet = np.array([[0, 1, 2, 3]])
+    names = ("xx", "yy", "zz", "xy", "xz", "yz")
+    data = {"displacement_m": rng.normal(size=(4, 3)).astype(np.float32) * 1e-5,
+            "temperature_K": np.array([350.0, 351.0, 352.0, 353.0], dtype=np.float32)}
+    data.update({f"stress_{q}_Pa": rng.normal(size=4).astype(np.float32) * 1e7 for q in names})
+    n = 4
+    pts, cells, out = fields._whole_gear(p, tet, data, n)
+    assert cells.shape == (n, 4)
+    for k in range(n):
+        a = 2 * np.pi * k / n
+        r = np.array([[np.cos(a), -np.sin(a), 0.0], [np.sin(a), np.cos(a), 0.0], [0.0, 0.0, 1.0]])
+        sl = slice(4 * k, 4 * k + 4)
+        np.testing.assert_allclose(pts[sl], p @ r.T, rtol=0, atol=1e-15)
+        u = data["displacement_m"].astype(float)
+        np.testing.assert_allclose(out["displacement_m"][sl], u @ r.T, rtol=0, atol=3e-7 * np.abs(u).max())
+        np.testing.assert_array_equal(out["temperature_K"][sl], data["temperature_K"])
+        for i in range(4):
+            s = {q: float(data[f"stress_{q}_Pa"][i]) for q in names}
+            sig = np.array([[s["xx"], s["xy"], s["xz"]], [s["xy"], s["yy"], s["yz"]], [s["xz"], s["yz"], s["zz"]]])
+            rot = r @ sig @ r.T
+            got = [out[f"stress_{q}_Pa"][sl][i] for q in names]
+            want = [rot[0, 0], rot[1, 1], rot[2, 2], rot[0, 1], rot[0, 2], rot[1, 2]]
+            np.testing.assert_allclose(got, want, rtol=0, atol=3e-7 * np.abs(sig).max())

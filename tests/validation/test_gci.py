@@ -167,3 +167,17 @@ def test_observed_order_where_the_fixed_point_iteration_fails_is_found_by_bracke
     p, it = observed_order(r21, r32, phi[1] - phi[0], phi[2] - phi[1], max_iter=500)
     assert it == 500
     assert p == pytest.approx(p_true, rel=1e-9)
+
+
+def test_the_zero_test_of_a_difference_is_relative_to_the_largest_value():
+    """'Zero' means |ε| ≤ zero_tol · max|φ| (relative): with φ ≈ 10⁶ a change of 10⁻⁷ between two
+    grids is 10⁻¹³ of the value, below the default 10⁻¹², so the triplet is degenerate; scaled
+    down by 10⁹ (φ ≈ 10⁻³, same relative sizes) the verdict must be the same, and a change of 10⁻⁷
+    relative (above the tolerance) is a real difference again."""
+    big = grid_convergence([1, 2, 4], [1.0e6, 1.0e6 + 1e-7, 1.0e6 + 1.0])
+    assert big.convergence == "degenerate"
+    small = grid_convergence([1, 2, 4], [1.0e-3, 1.0e-3 + 1e-16, 1.0e-3 + 1e-9])
+    assert small.convergence == "degenerate"
+    # ε21 = 1e-10 (relative 1e-7), ε32 = 1e-9: both real, differences shrink on refinement
+    real = grid_convergence([1, 2, 4], [1.0e-3, 1.0e-3 + 1e-10, 1.0e-3 + 1.1e-9])
+    assert real.convergence == "monotonic"

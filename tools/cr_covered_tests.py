@@ -1,0 +1,126 @@
+"""Test command for Cosmic Ray that runs only the default-suite tests that execute the mutated line.
+
+A test that never executes a line cannot see a change of that line, so running the tests that
+cover it (in the default suite's order, stopping at the first failure) kills what the whole suite
+kills — at a fraction of the cost (this is the coverage-based test selection of mutmut 3 and
+PIT). The map from line to tests comes from one run of the default suite under coverage.py with
+per-test contexts (pytest-cov's ``--cov-context=test``; a fixture's set-up is recorded under the
+test that triggered it). Where the map cannot be trusted the whole fallback command runs instead:
+
+* a line executed at import time (context ``""``: module constants, default arguments,
+  decorators, class bodies) — its value reaches tests that never execute it;
+* a line no test executes under tracing: numba-compiled kernels run as machine code, so their
+  lines never appear in the map although the tests run them;
+* a mutant whose diff cannot be read.
+
+Commands::
+
+    python tools/cr_covered_tests.py build MAP.json          # the default suite under coverage (~5 min)
+    python tools/cr_covered_tests.py run MAP.json -- FALLBACK COMMAND...
+
+``run`` is meant as a session's ``test-command`` (``tools/mutation_score.py run --covered MAP.json``);
+it finds the mutated lines with ``git diff -U0`` in the work tree (Cosmic Ray mutates in place) and
+exits with the tests' exit code. A mutant it calls killed fails a test of the default suite; a
+survivor is rechecked against the whole suite (``mutation_score.py recheck``) before it counts.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGES = ("analytic", "fem", "dynamics", "validation", "geometry", "core")
+_HUNK = re.compile(r"^@@ -\d+(?:,\d+)? \+(\d+)(?:,(\d+))? @@")
+
+
+def build(out: Path) -> None:
+    """Run the default suite under coverage with per-test contexts; write {file: {line: [tests]}}."""
+    import coverage
+
+    with tempfile.TemporaryDirectory() as tmp:
+        data_file = Path(tmp) / ".coverage"
+        env = dict(os.environ, COVERAGE_FILE=str(data_file))
+        subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--cov=planetherm",
+                        "--cov-context=test", "--cov-report="], cwd=ROOT, env=env, check=True)
+        data = coverage.CoverageData(basename=str(data_file))
+        data.read()
+        table = {}
+        for path in data.measured_files():
+            rel = Path(path).resolve().relative_to(ROOT).as_posix()
+            lines = {}
+            for line, contexts in data.contexts_by_lineno(path).items():
+                # "tests/x.py::test_y[p]|run" → the node id; "" is import time
+                lines[str(line)] = sorted({c.rsplit("|", 1)[0] for c in contexts})
+            table[rel] = lines
+    out.write_text(json.dumps(table))
+
+
+def mutated_lines() -> dict[str, list[int]]:
+    """Changed lines of the work tree against HEAD, per package file (the applied mutant)."""
+    diff = subprocess.run(["git", "diff", "-U0", "--no-color", "--", *PACKAGES], cwd=ROOT,
+                          capture_output=True, text=True, check=True).stdout
+    changed, current = {}, None
+    for line in diff.splitlines():
+        if line.startswith("+++ "):
+            current = line[6:] if line.startswith("+++ b/") else None
+        elif current and (m := _HUNK.match(line)):
+            start, count = int(m.group(1)), int(m.group(2) or 1)
+            # a pure deletion (count 0) changes the line before it
+            changed.setdefault(current, []).extend(range(start, start + max(count, 1)))
+    return changed
+
+
+def select(table: dict, changed: dict[str, list[int]]) -> list[str] | None:
+    """Node ids of the tests that execute a changed line, or None when the map cannot decide."""
+    if not changed:
+        return None
+    tests: set[str] = set()
+    for path, lines in changed.items():
+        per_line = table.get(path, {})
+        for line in lines:
+            contexts = per_line.get(str(line))
+            if not contexts or "" in contexts:
+                return None
+            tests.update(contexts)
+    return sorted(tests)
+
+
+def run(map_path: Path, fallback: list[str]) -> int:
+    table = json.loads(map_path.read_text())
+    try:
+        tests = select(table, mutated_lines())
+    except subprocess.CalledProcessError:
+        tests = None
+    if tests is None:
+        return subprocess.run(fallback, cwd=ROOT).returncode
+    print(f"cr_covered_tests: {len(tests)} covering tests", flush=True)
+    return subprocess.run([sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests],
+                          cwd=ROOT).returncode
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    p = sub.add_parser("build")
+    p.add_argument("map", type=Path)
+    p = sub.add_parser("run")
+    p.add_argument("map", type=Path)
+    p.add_argument("fallback", nargs=argparse.REMAINDER, help="-- then the command for undecided mutants")
+    a = ap.parse_args(argv)
+    if a.cmd == "build":
+        build(a.map)
+        return 0
+    fallback = a.fallback[1:] if a.fallback[:1] == ["--"] else a.fallback
+    if not fallback:
+        ap.error("run needs a fallback command after --")
+    return run(a.map, fallback)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
