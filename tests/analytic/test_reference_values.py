@@ -265,3 +265,16 @@ def test_stiffness_load_share_on_d_e_by_hand():
     x = an.load_share([0.3, 0.8, 1.3], 0.0, 0.6, 1.0, 1.6, "stiffness", pair_stiffness=lambda s: 2.0 + np.asarray(s))
     np.testing.assert_allclose(x, [2.3 / 5.6, 1.0, 3.3 / 5.6], rtol=1e-14)
     assert x[0] + x[2] == pytest.approx(1.0, rel=1e-14)
+
+
+def test_iso_single_stiffness_with_profile_shifts_by_hand():
+    """ISO 6336-1:2006 Table 9 with both profile shifts non-zero (every term of q' counts):
+    z1 = 24, z2 = 36, x1 = 0.3, x2 = −0.2; the coefficients typed in from the table."""
+    c = (0.04723, 0.15551, 0.25791, -0.00635, -0.11654, -0.00193, -0.24188, 0.00529, 0.00182)
+    z1, z2, x1, x2 = 24.0, 36.0, 0.3, -0.2
+    q = (c[0] + c[1] / z1 + c[2] / z2 + c[3] * x1 + c[4] * x1 / z1 + c[5] * x2 + c[6] * x2 / z2
+         + c[7] * x1 ** 2 + c[8] * x2 ** 2)
+    assert an.theoretical_single_stiffness(z1, z2, x1, x2) == pytest.approx(1.0 / q, rel=1e-13)
+    # the internal gear (z2 = ∞) drops the two 1/z2 terms
+    q_int = c[0] + c[1] / z1 + c[3] * x1 + c[4] * x1 / z1 + c[5] * x2 + c[7] * x1 ** 2 + c[8] * x2 ** 2
+    assert an.theoretical_single_stiffness(z1, math.inf, x1, x2) == pytest.approx(1.0 / q_int, rel=1e-13)

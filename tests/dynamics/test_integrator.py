@@ -137,6 +137,26 @@ def test_dop853_matches_scipy_dop853_step_for_step():
     assert a.nfev < 0.5 * rk.nfev  # the 8th-order pair on a smooth flow at a tight tolerance
 
 
+@pytest.mark.parametrize("method", ["rk45", "dop853"])
+def test_accepted_steps_are_counted_as_scipys_stepper_takes_them(method):
+    """naccepted is the number of steps scipy's own stepper (RK45 or DOP853, stepped by hand)
+    takes over the same span: same tableau and controller, so the same steps."""
+    from scipy.integrate import DOP853, RK45
+
+    def fun(t, y):
+        out = np.empty(3)
+        lorenz(t, np.ascontiguousarray(y), LORENZ_P, out)
+        return out
+
+    stepper = {"rk45": RK45, "dop853": DOP853}[method](fun, 0.0, [1.0, 1.0, 1.0], 10.0, rtol=1e-10, atol=1e-12)
+    steps = 0
+    while stepper.status == "running":
+        stepper.step()
+        steps += 1
+    sol = integrate(lorenz, [1.0, 1.0, 1.0], (0.0, 10.0), LORENZ_P, rtol=1e-10, atol=1e-12, method=method)
+    assert sol.naccepted == steps
+
+
 def test_dop853_exact_stops_match_scipy_dop853():
     p = np.array([1.7])
     kw = dict(rtol=1e-10, atol=1e-12, switch_period=1.7, switch_phases=[0.0, 0.3],

@@ -90,3 +90,27 @@ def test_lle_from_a_given_tangent_is_exact_from_the_first_period(method):
                        lyapunov=method, jac=uniform_growth_jac, tangent=[3.0, 4.0], d0=1e-6,
                        rtol=1e-11, atol=1e-14)
     assert run.lle == pytest.approx(lam, abs=1e-8)
+
+
+@pytest.mark.parametrize("lyapunov", [None, "variational"])
+def test_dense_samples_of_a_periodic_run_are_the_harmonic_response(lyapunov):
+    """periodic_run's dense samples at t0 + kT + jT/n_dense (and the strobe at the period ends)
+    on the linear oscillator x'' + 2ζx' + x = F cos Ωt started on its steady orbit are the closed
+    form x = Re[X e^{iΩt}], X = F/(1 − Ω² + 2iζΩ) (tolerance: 100 × rtol of a few periods)."""
+    from planetherm.dynamics.lyapunov import periodic_run
+    from planetherm.dynamics.oscillators import duffing_system
+
+    zeta, F, Om = 0.05, 0.1, 0.9
+    s = duffing_system(zeta=zeta, gamma=0.0, force=F, omega=Om)
+    X = F / (1 - Om ** 2 + 2j * zeta * Om)
+
+    def exact(t):
+        z = X * np.exp(1j * Om * np.asarray(t))
+        return np.stack([z.real, (1j * Om * z).real], axis=-1)
+
+    run = periodic_run(s.rhs, exact(0.0), s.p, s.period, 4, n_skip=1, n_dense=8, rtol=1e-10, atol=1e-12,
+                       jac=s.jac if lyapunov else None, lyapunov=lyapunov)
+    assert run.dense.shape == (3 * 8, 2)
+    np.testing.assert_allclose(run.t_dense, (1 + np.arange(24) / 8) * s.period, rtol=1e-14)
+    np.testing.assert_allclose(run.dense, exact(run.t_dense), rtol=0, atol=1e-8 * abs(X) * Om)
+    np.testing.assert_allclose(run.strobe, exact(run.t_strobe), rtol=0, atol=1e-8 * abs(X) * Om)

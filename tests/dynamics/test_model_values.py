@@ -205,3 +205,38 @@ def test_nominal_velocities_by_hand():
     params = dataclasses.replace(linear_parameters(), omega=0.9)
     u = params.carrier_base_radius_m * 0.9 / (params.z_ring * params.reference_length)
     assert nominal_velocities(params) == pytest.approx((2 * u, u, u), rel=1e-14)
+
+
+def test_switching_functions_are_each_planets_dead_zone_edges():
+    """planetary_switching's 4N entries are δ̄ ∓ b̄ on each planet's two meshes, by hand: δ̄_si =
+    x̄_s − x̄_i − ē_si, δ̄_ri = x̄_i − ē_ri with the TE ē = Σ_h a_h cos 2πhφ + b_h sin 2πhφ over the
+    reference length b_c (the sun–planet half backlash of planet 1), at each planet's own mesh
+    phase φ = Ωt/2π − γ; per-planet backlash b̄ = b/b_c. Distinct phases and backlash per planet,
+    so reading another planet's phase or backlash shows."""
+    from planetherm.dynamics.model import planetary_switching
+
+    base = dataclasses.replace(linear_parameters(), omega=0.9,
+                               sun_planet_phases=(0.0, 0.31, 0.62), planet_ring_phases=(0.17, 0.49, 0.83))
+    te = {"sun_planet": ((1e-6, 0.3e-6), (0.5e-6, -0.2e-6)), "planet_ring": ((0.7e-6, -0.4e-6), (0.2e-6, 0.6e-6))}
+    b = {"sun_planet": (30e-6, 33e-6, 27e-6), "planet_ring": (40e-6, 36e-6, 44e-6)}
+    meshes = {name: dataclasses.replace(getattr(base, name), half_backlash_m=b[name],
+                                        transmission_error_cos_m=te[name][0], transmission_error_sin_m=te[name][1])
+              for name in ("sun_planet", "planet_ring")}
+    params = dataclasses.replace(base, **meshes, reference_length_m=None)  # b_c: the default
+    p = pack_parameters(params)
+    bc = b["sun_planet"][0]
+    rng = np.random.default_rng(2)
+    y = rng.standard_normal(8)
+    for t in (0.45, 7.9):
+        out = np.zeros(12)
+        planetary_switching(t, y, p, out)
+        for i in range(3):
+            for j, (name, gam) in enumerate((("sun_planet", params.sun_planet_phases),
+                                             ("planet_ring", params.planet_ring_phases))):
+                phi = p[1] * t / (2 * math.pi) - gam[i]
+                e = sum(a * math.cos(2 * math.pi * h * phi) + s * math.sin(2 * math.pi * h * phi)
+                        for h, (a, s) in enumerate(zip(*te[name]), start=1)) / bc
+                d = (y[0] - y[1 + i] if j == 0 else y[1 + i]) - e
+                bb = b[name][i] / bc
+                np.testing.assert_allclose(out[4 * i + 2 * j: 4 * i + 2 * j + 2], [d - bb, d + bb],
+                                           rtol=1e-12, atol=1e-12)
