@@ -182,9 +182,9 @@ def observed_order(r21: float, r32: float, eps21: float, eps32: float, *,
             raise ValueError("q(p) undefined")
         return abs(ln_ratio + math.log(a / b)) / ln_r21
 
+    # |eps32/eps21| = 1 starts at p = 0, where q is undefined: the bracketing below decides
+    # (p = 1 for phi = c + h on unequal ratios; none on equal ones)
     p = abs(ln_ratio) / ln_r21
-    if p == 0.0:
-        return None, 0
     for it in range(1, max_iter + 1):
         try:
             p_new = g(p)
