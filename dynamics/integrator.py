@@ -500,6 +500,9 @@ def integrate(f, y0, t_span, p=None, *, t_eval=None, rtol=1e-6, atol=1e-9, jac=N
     method : ``"rk45"`` (Dormand–Prince 5(4), scipy's RK45 step for step) or ``"dop853"``
         (Dormand–Prince 8(5,3), :mod:`planetherm.dynamics.dop853`; scipy's DOP853 with the
         scipy backend).
+    first_step : initial step (unit of t); None or ≤ 0: chosen as scipy's ``select_initial_step``
+        (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4).
+    max_step : largest step (unit of t).
     backend : ``"numba"`` (compiled kernel) or ``"scipy"`` (:func:`scipy.integrate.solve_ivp`,
         ``method="RK45"``, restarted on every smooth piece between switching instants).
 

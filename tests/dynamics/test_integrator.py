@@ -210,3 +210,17 @@ def test_a_field_that_turns_non_finite_stops_with_the_non_finite_status(method):
     assert "non-finite" in sol.message
     assert 0.4 < sol.y_final[0] <= 0.5 + 1e-12
     assert sol.nrejected > 10  # the halvings down to the minimum step
+
+
+@pytest.mark.parametrize("method", ["rk45", "dop853"])
+def test_a_first_step_of_zero_or_below_is_chosen_automatically(method):
+    """first_step None or ≤ 0 means "choose it" (the docstring's contract): the same steps as
+    scipy's stepper with its own select_initial_step, so the same accepted-step count and state."""
+    kw = dict(rtol=1e-8, atol=1e-10, method=method)
+    auto = integrate(lorenz, [1.0, 1.0, 1.0], (0.0, 2.0), LORENZ_P, **kw)
+    for first in (0.0, -0.5):
+        sol = integrate(lorenz, [1.0, 1.0, 1.0], (0.0, 2.0), LORENZ_P, first_step=first, **kw)
+        assert (sol.naccepted, sol.nrejected, sol.nfev) == (auto.naccepted, auto.nrejected, auto.nfev)
+        np.testing.assert_array_equal(sol.y_final, auto.y_final)
+    # a given positive first step is taken as the first step: a different step sequence
+    assert integrate(lorenz, [1.0, 1.0, 1.0], (0.0, 2.0), LORENZ_P, first_step=1e-9, **kw).nfev != auto.nfev

@@ -101,6 +101,18 @@ def test_meshstudy_report(tmp_path):
         assert text.count(name) >= 2  # in the meshes table and in the GCI table
     with np.load(tmp_path / "meshstudy.npz") as d:
         assert np.all(np.diff(d["h_m"]) < 0) and np.all(np.diff(d["elements"]) > 0)
+    # the chain results are cached in <output>/cache by default, in cache_dir when one is given
+    from planetherm import load_case
+    from planetherm.validation.meshstudy import run_meshstudy
+
+    cached = sorted(p.relative_to(tmp_path / "cache") for p in (tmp_path / "cache").rglob("*") if p.is_file())
+    assert cached
+    again = tmp_path / "again"
+    run_meshstudy(load_case(), again, size_factors=(4, 3, 2.2), cache_dir=tmp_path / "cache")
+    assert not (again / "cache").exists()
+    assert sorted(p.relative_to(tmp_path / "cache") for p in (tmp_path / "cache").rglob("*") if p.is_file()) == cached
+    with np.load(tmp_path / "meshstudy.npz") as a, np.load(again / "meshstudy.npz") as b:
+        np.testing.assert_array_equal(a["h_m"], b["h_m"])
 
 
 def test_bad_case_is_a_clean_error(tmp_path, capsys):
