@@ -46,8 +46,10 @@ def build(out: Path) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         data_file = Path(tmp) / ".coverage"
         env = dict(os.environ, COVERAGE_FILE=str(data_file))
-        subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--cov=planetherm",
-                        "--cov-context=test", "--cov-report="], cwd=ROOT, env=env, check=True)
+        done = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--cov=planetherm",
+                               "--cov-context=test", "--cov-report="], cwd=ROOT, env=env)
+        if done.returncode not in (0, 1):  # 1: some tests failed, their lines are still mapped
+            raise SystemExit(f"pytest exited with {done.returncode}: no map written")
         data = coverage.CoverageData(basename=str(data_file))
         data.read()
         table = {}
