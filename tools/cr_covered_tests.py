@@ -102,8 +102,11 @@ def run(map_path: Path, fallback: list[str]) -> int:
     if tests is None:
         return subprocess.run(fallback, cwd=ROOT).returncode
     print(f"cr_covered_tests: {len(tests)} covering tests", flush=True)
-    return subprocess.run([sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests],
-                          cwd=ROOT).returncode
+    rc = subprocess.run([sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests],
+                        cwd=ROOT).returncode
+    # 4: a node id of the map no longer exists (usage error), 5: nothing collected — a stale
+    # map, not a failing test: the fallback decides
+    return subprocess.run(fallback, cwd=ROOT).returncode if rc in (4, 5) else rc
 
 
 def main(argv=None) -> int:
