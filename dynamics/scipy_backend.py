@@ -54,12 +54,16 @@ def integrate_scipy(f, y, t0, t1, p, te, rtol, atol, sw_period, sw_phases, sw_ti
         res = solve_ivp(fun, (a, b), y, method=method, rtol=rtol, atol=atol, t_eval=seg_t,
                         max_step=max_step)
         nfev += res.nfev
-        nacc += res.t.size
+        # a piece that fails before its first output instant returns res.t as an empty list;
+        # the output instants it did reach are kept
+        reached = np.size(res.t)
+        nacc += reached
+        k = min(reached, ts.size)
+        if k:
+            y_eval[np.flatnonzero(sel)[:k]] = np.asarray(res.y)[:, :k].T
         if res.status != 0:
             status = 3
             break
-        if ts.size:
-            y_eval[sel] = res.y[:, :ts.size].T
         y = res.y[:, -1].copy()
     from .integrator import _MESSAGES, Solution  # the front end imports this module first
 

@@ -154,6 +154,14 @@ def _run_chunk(factory, values, indices, direction, settings, ckdir, max_new, fi
                                    rtol=settings.rtol, atol=settings.atol,
                                    n_max=settings.n_max, tol=settings.tol)
             scal, arrays = _summarise(resp)
+            # a stopped integration leaves the unreached strobe points at 0, which would be
+            # classified (as period-1) like a real motion
+            if resp.status != 0:
+                from .integrator import _MESSAGES
+                raise InputError(f"{getattr(factory, 'name', 'parameter')} = {float(value)!r}",
+                                 f"an integration that stopped (status {resp.status}: {_MESSAGES[resp.status]})",
+                                 "a sweep value whose response can be integrated",
+                                 "Nothing was written for this point.")
             if not (np.all(np.isfinite(arrays["strobe"])) and np.all(np.isfinite(arrays["y_final"]))):
                 raise InputError(f"{getattr(factory, 'name', 'parameter')} = {float(value)!r}",
                                  "a response with NaN/inf states", "a sweep value whose response stays finite",
