@@ -97,23 +97,35 @@ def run(packages, sessions: Path, seed: int | None = None, size: int | None = No
             subprocess.run(cmd, cwd=ROOT, check=True)
 
 
-def recheck(package: str, sessions: Path, command: str, timeout: float, equivalent_too: bool = False) -> None:
+def recheck(package: str, sessions: Path, command: str, timeout: float, equivalent_too: bool = False,
+            timeouts: bool = False) -> None:
     """Run a session's survivors again against ``command``; record the kills in the session.
 
-    Survivors listed in ``equivalent.toml`` are left out unless ``equivalent_too``."""
+    Survivors listed in ``equivalent.toml`` are left out unless ``equivalent_too``. With
+    ``timeouts``, rerun instead the mutants Cosmic Ray counted killed because the command ran past
+    its timeout (on a loaded machine a slow but passing run looks the same) and record whatever
+    the longer ``timeout`` gives: a failure, a survivor, or a timeout again."""
     from cosmic_ray.mutating import mutate_and_test
     from cosmic_ray.work_db import use_db
     from cosmic_ray.work_item import TestOutcome, WorkResult
 
     with use_db(str(_session(sessions, package))) as db:
         equivalent = {} if equivalent_too else _equivalents()
-        survivors = [(item, result) for item, result in db.completed_work_items
-                     if result.test_outcome == TestOutcome.SURVIVED and _key(item.mutations[0]) not in equivalent]
-        for item, result in survivors:
+        if timeouts:
+            todo = [(item, result) for item, result in db.completed_work_items
+                    if result.test_outcome == TestOutcome.KILLED and result.output == "timeout"]
+        else:
+            todo = [(item, result) for item, result in db.completed_work_items
+                    if result.test_outcome == TestOutcome.SURVIVED and _key(item.mutations[0]) not in equivalent]
+        for item, result in todo:
             new = mutate_and_test(item.mutations, command, timeout)
             verdict = new.test_outcome.value if new.test_outcome else new.worker_outcome.value
             print(f"{package} {_key(item.mutations[0])}: {verdict}", flush=True)
-            if new.test_outcome == TestOutcome.KILLED:
+            if timeouts and new.test_outcome is not None:
+                output = new.output if new.output == "timeout" else f"[recheck: {command}]\n{new.output}"
+                db.set_result(item.job_id, WorkResult(output=output, test_outcome=new.test_outcome,
+                                                      worker_outcome=new.worker_outcome, diff=new.diff))
+            elif new.test_outcome == TestOutcome.KILLED:
                 db.set_result(item.job_id, WorkResult(output=f"[recheck: {command}]\n{new.output}",
                                                       test_outcome=new.test_outcome,
                                                       worker_outcome=new.worker_outcome, diff=new.diff))
@@ -192,6 +204,8 @@ def main(argv=None) -> int:
     p.add_argument("--command", help="test command (default: the package's own, from its config)")
     p.add_argument("--timeout", type=float, help="seconds per mutant (default: the config's)")
     p.add_argument("--equivalent-too", action="store_true", help="recheck the survivors judged equivalent as well")
+    p.add_argument("--timeouts", action="store_true",
+                   help="rerun the mutants counted killed by a timeout instead, with --timeout seconds")
     p = sub.add_parser("report")
     p.add_argument("packages", nargs="*", default=list(PACKAGES))
     p.add_argument("--json", type=Path)
@@ -203,7 +217,7 @@ def main(argv=None) -> int:
     elif a.cmd == "recheck":
         cfg = tomllib.loads((CONFIGS / f"{a.package}.toml").read_text())["cosmic-ray"]
         recheck(a.package, a.sessions, a.command or cfg["test-command"], a.timeout or float(cfg["timeout"]),
-                a.equivalent_too)
+                a.equivalent_too, a.timeouts)
     elif a.cmd == "report":
         report(a.packages, a.sessions, a.json)
     else:
