@@ -172,3 +172,29 @@ def test_3d_sector_with_a_grown_radial_housing_on_one_side_of_the_wall(steel):
     assert sol.displacement(x3) == pytest.approx(
         eps * (x3 - np.array([[0.0], [0.0], [b / 2]])), abs=RT * eps)
     assert np.abs(sol.stress(x3)).max() <= RT * steel.youngs_modulus_pa * eps
+
+
+def test_the_consistency_test_of_fixed_image_values_is_relative_to_their_size():
+    """reduce_fixed accepts image-cut values that follow from the source cut by the rotation to
+    within 1e-12 of the largest prescribed value (round-off of the rotation), and refuses a real
+    contradiction: here u = 1e4 × (the rotated source values) with a 1e-14 relative perturbation
+    (accepted, 1e-10 absolute) and a 1e-6 relative one (refused)."""
+    from skfem import ElementVector
+
+    mesh = quarter_annulus()
+    basis = Basis(mesh, ElementVector(ElementTriP1()))
+    con = PeriodicConstraint(basis, QUARTER, components=np.arange(basis.N) % 2)
+    img, src = vertex_pairs(mesh, QUARTER)
+    rng = np.random.default_rng(4)
+    u_src = 1e4 * (1.0 + rng.random((2, src.size)))
+    u_img = np.array([-u_src[1], u_src[0]])       # rotation by +π/2: (u_x, u_y) → (−u_y, u_x)
+    dofs = np.concatenate([2 * src, 2 * src + 1, 2 * img, 2 * img + 1])
+
+    def reduced(rel):
+        return con.reduce_fixed(dofs, np.concatenate([u_src[0], u_src[1], u_img[0] * (1 + rel), u_img[1]]))
+
+    d_r, v_r = reduced(1e-14)
+    assert d_r.size == 2 * src.size     # the image dofs are dropped
+    np.testing.assert_array_equal(np.sort(v_r), np.sort(np.concatenate(u_src)))
+    with pytest.raises(ValueError, match="do not follow"):
+        reduced(1e-6)

@@ -176,6 +176,8 @@ def test_the_zero_test_of_a_difference_is_relative_to_the_largest_value():
     relative (above the tolerance) is a real difference again."""
     big = grid_convergence([1, 2, 4], [1.0e6, 1.0e6 + 1e-7, 1.0e6 + 1.0])
     assert big.convergence == "degenerate"
+    # the same with the vanishing difference between the medium and the coarse grid (ε32)
+    assert grid_convergence([1, 2, 4], [1.0e6, 1.0e6 + 1.0, 1.0e6 + 1.0 + 1e-7]).convergence == "degenerate"
     small = grid_convergence([1, 2, 4], [1.0e-3, 1.0e-3 + 1e-16, 1.0e-3 + 1e-9])
     assert small.convergence == "degenerate"
     # ε21 = 1e-10 (relative 1e-7), ε32 = 1e-9: both real, differences shrink on refinement
