@@ -93,7 +93,9 @@ def test_angle_must_be_a_finite_number(angle):
 
 
 @pytest.mark.parametrize("angle", [math.pi * (1 + 1e-6), 2 * math.pi, -math.pi / 2, 0.0,
-                                   2 * math.pi / 2.5, 2 * math.pi / (3 + 1e-7)])
+                                   2 * math.pi / 2.5, 2 * math.pi / (3 + 1e-7),
+                                   # n = 1 + 8e-10: an integer within round-off, but one "sector" is the whole body
+                                   2 * math.pi / (1 + 8e-10)])
 def test_angle_must_be_2pi_over_an_integer_of_at_least_2(angle):
     with pytest.raises(InputError, match=r"Periodicity\.angle_rad"):
         Periodicity(angle, "s", "i")
