@@ -121,13 +121,11 @@ def recheck(package: str, sessions: Path, command: str, timeout: float, equivale
             new = mutate_and_test(item.mutations, command, timeout)
             verdict = new.test_outcome.value if new.test_outcome else new.worker_outcome.value
             print(f"{package} {_key(item.mutations[0])}: {verdict}", flush=True)
-            if timeouts and new.test_outcome is not None:
+            # a survivor's recheck records a kill; a timeout recheck records whatever came out
+            if new.test_outcome == TestOutcome.KILLED or (timeouts and new.test_outcome is not None):
+                # a timeout stays recorded as one ("timeout": report shows it apart)
                 output = new.output if new.output == "timeout" else f"[recheck: {command}]\n{new.output}"
                 db.set_result(item.job_id, WorkResult(output=output, test_outcome=new.test_outcome,
-                                                      worker_outcome=new.worker_outcome, diff=new.diff))
-            elif new.test_outcome == TestOutcome.KILLED:
-                db.set_result(item.job_id, WorkResult(output=f"[recheck: {command}]\n{new.output}",
-                                                      test_outcome=new.test_outcome,
                                                       worker_outcome=new.worker_outcome, diff=new.diff))
 
 
