@@ -108,3 +108,24 @@ def test_tet_locator_point_shapes_and_outside_mode():
         loc.locate(np.zeros(2))
     with pytest.raises(ValueError, match=r"outside='inside'; allowed: 'nearest', 'raise'"):
         loc.locate(np.array([0.2, 0.3, 0.1]), outside="inside")
+
+
+def test_default_outside_distance_is_two_median_edge_lengths():
+    """The locator's default limit for points outside the mesh is two median edge lengths
+    (locate's docstring): on the uniformly refined unit square (2⁴ cells per side) the edges of
+    the triangles' first side are 1/16 or √2/16 long, counted here from the vertex coordinates;
+    a point half the limit right of x = 1 is mapped onto the mesh (its clamped image may lie a
+    little farther than the true distance), one at 1.05 × the limit is refused (the clamped image
+    is never nearer than the true distance)."""
+    from planetherm.fem.points import PointLocator
+    from planetherm.fem.simple_meshes import unit_square_mesh
+
+    mesh = unit_square_mesh(4)
+    e = mesh.p[:, mesh.t[1]] - mesh.p[:, mesh.t[0]]
+    limit = 2.0 * float(np.median(np.hypot(e[0], e[1])))
+    assert limit in (pytest.approx(2 / 16, rel=1e-12), pytest.approx(2 * 2 ** 0.5 / 16, rel=1e-12))
+    loc = PointLocator(mesh)
+    cells, _ = loc.locate(np.array([[1.0 + 0.5 * limit], [0.5]]))
+    assert cells[0] >= 0
+    with pytest.raises(ValueError, match="farther than"):
+        loc.locate(np.array([[1.0 + 1.05 * limit], [0.5]]))

@@ -200,3 +200,24 @@ def test_the_consistency_test_of_fixed_image_values_is_relative_to_their_size():
     np.testing.assert_array_equal(np.sort(v_r), np.sort(np.concatenate(u_src)))
     with pytest.raises(ValueError, match="do not follow"):
         reduced(1e-6)
+
+
+def test_sector_gradients_of_a_rotating_linear_field_are_not_transposed():
+    """u = A x with A = [[a, −b], [b, a]] commutes with every rotation, so it is cyclic on any
+    sector, and its gradient ∂u_i/∂x_j = A_ij is not symmetric (b ≠ 0): the whole-body field built
+    from the quarter must give u = A x and ∇u = A (not Aᵀ) at points in all four quarters; P1
+    interpolates a linear field exactly (round-off tolerance)."""
+    from skfem import ElementVector
+
+    from planetherm.fem.points import FEField, PointLocator
+
+    a, b = 2e-4, 7e-4
+    A = np.array([[a, -b], [b, a]])
+    mesh = quarter_annulus()
+    basis = Basis(mesh, ElementVector(ElementTriP1()))
+    dofs = basis.project(lambda x: np.einsum("ij,j...->i...", A, x))
+    field = PeriodicField(FEField(basis, dofs, PointLocator(mesh)), QUARTER, vector=True, mesh=mesh)
+    v, g = field.values_and_gradients(PTS)
+    np.testing.assert_allclose(v, A @ PTS, rtol=0, atol=1e-12 * b)
+    np.testing.assert_allclose(g, np.broadcast_to(A[:, :, None], (2, 2, PTS.shape[1])), rtol=0, atol=1e-12 * b)
+    np.testing.assert_allclose(field.gradients(PTS), g, rtol=0, atol=1e-15)

@@ -73,6 +73,15 @@ def test_t1():
     jsonable(ok), jsonable(bad), jsonable(nan)
 
 
+def test_t1_by_default_needs_a_strict_order_with_no_slack():
+    """The default margin is 0 K: a ring 0.5 K warmer than the planet at one point (a margin of
+    −0.5 K) breaks "sun > planet > ring", and so do equal temperatures (margin 0, not > 0)."""
+    ts, tp, tr = np.array([360.0, 361.0]), np.array([350.0, 351.0]), np.array([340.0, 351.5])
+    assert cl.check_t1({"pitch": (ts, tp, tr)}).verdict == DOES_NOT_HOLD
+    assert cl.check_t1({"pitch": (ts, tp, np.array([340.0, 351.0]))}).verdict == DOES_NOT_HOLD
+    assert cl.check_t1({"pitch": (ts, tp, np.array([340.0, 350.9]))}).verdict == HOLDS
+
+
 def test_t2():
     ok = cl.check_t2(RPM, {"sun_pitch": logT(), "ring_bore": logT(310.0, 4.0)})
     assert ok.verdict == HOLDS and ok.numbers["sun_pitch_r2"] == pytest.approx(1.0)
