@@ -278,3 +278,13 @@ def test_iso_single_stiffness_with_profile_shifts_by_hand():
     # the internal gear (z2 = ∞) drops the two 1/z2 terms
     q_int = c[0] + c[1] / z1 + c[3] * x1 + c[4] * x1 / z1 + c[5] * x2 + c[7] * x1 ** 2 + c[8] * x2 ** 2
     assert an.theoretical_single_stiffness(z1, math.inf, x1, x2) == pytest.approx(1.0 / q_int, rel=1e-13)
+
+
+def test_local_heat_flux_is_gamma_mu_p_vs_by_hand():
+    """Frictional heat flux in the contact q = γ μ p v_s (Blok 1937; model.md §3): μ = 0.05,
+    p = 1.2 GPa, v_s = 2.5 m/s and the default γ = 0.95 give 0.95·0.05·1.2e9·2.5 = 1.425e8 W/m²;
+    it is linear in each factor (array input: the product per point)."""
+    assert an.local_heat_flux(0.05, 1.2e9, 2.5) == pytest.approx(1.425e8, rel=1e-15)
+    assert an.local_heat_flux(0.05, 1.2e9, 2.5, conversion=1.0) == pytest.approx(1.5e8, rel=1e-15)
+    q = an.local_heat_flux(np.array([0.04, 0.06]), np.array([8e8, 1.5e9]), np.array([1.0, 0.0]))
+    np.testing.assert_allclose(q, [0.95 * 0.04 * 8e8 * 1.0, 0.0], rtol=1e-15)
