@@ -112,6 +112,11 @@ def test_free_sector_pin_reports_the_load_it_carries():
            for c in (1e5, 2e5)]     # N/m³ per m of radius
     assert rel[0] > 1e3 * free.pin_reaction_relative
     assert rel[1] / rel[0] == pytest.approx(2.0, rel=1e-4)
+    # no load at all (T = T_ref, no body force): u = 0, and the pin carries nothing (0, by
+    # definition, not a ratio of zeros)
+    unloaded = fem.solve_thermoelastic(sector, STEEL.reference_temperature_k, STEEL, periodicity=per, solver="direct")
+    assert unloaded.pin_reaction_relative == 0.0
+    assert np.abs(unloaded.displacement(sector.p[:, :5])).max() == 0.0
 
 
 def test_periodicity_input_is_checked():
