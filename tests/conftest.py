@@ -25,3 +25,10 @@ def _dynamics_sources_hash() -> str:
 # before anything imports numba, which reads its configuration once
 os.environ.setdefault("NUMBA_CACHE_DIR",
                       str(Path(tempfile.gettempdir()) / f"planetherm-numba-{_dynamics_sources_hash()}"))
+
+
+def pytest_collection_modifyitems(items):
+    # modules marked ``starts_first`` run before the rest (a stable sort keeps every other order):
+    # pytest-xdist hands out whole files in this order (``--dist loadfile``), so the longest file
+    # overlaps the others instead of starting last and running alone
+    items.sort(key=lambda item: item.get_closest_marker("starts_first") is None)

@@ -37,6 +37,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("analytic", "fem", "dynamics", "validation", "geometry", "core")
 _HUNK = re.compile(r"^@@ -\d+(?:,\d+)? \+(\d+)(?:,(\d+))? @@")
+SPLIT_AT = 20  # covering tests from which the default pytest-xdist workers pay off
 
 
 def build(out: Path) -> None:
@@ -102,7 +103,9 @@ def run(map_path: Path, fallback: list[str]) -> int:
     if tests is None:
         return subprocess.run(fallback, cwd=ROOT).returncode
     print(f"cr_covered_tests: {len(tests)} covering tests", flush=True)
-    rc = subprocess.run([sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests],
+    # a few tests run faster in one process than in pytest-xdist workers that each import the package
+    workers = ["-n", "0"] if len(tests) < SPLIT_AT else []
+    rc = subprocess.run([sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *workers, *tests],
                         cwd=ROOT).returncode
     # 4: a node id of the map no longer exists (usage error), 5: nothing collected — a stale
     # map, not a failing test: the fallback decides

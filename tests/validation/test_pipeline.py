@@ -8,6 +8,10 @@ from planetherm.cli import main
 from planetherm.validation.claims import CLAIMS
 from planetherm.validation.report_html import external_references, referenced_files
 
+# the longest module of the default suite: started first so that, under pytest-xdist, the rest runs
+# beside it (tests/conftest.py)
+pytestmark = pytest.mark.starts_first
+
 
 @pytest.fixture(scope="module")
 def quick_run(tmp_path_factory):
@@ -66,6 +70,7 @@ def test_claims_json_has_every_claim_under_every_reading(quick_run):
             assert len(verdicts) == 1, c.id
 
 
+@pytest.mark.slow  # a second quick run, 60 s: CI runs it
 def test_rerun_resumes_from_cache(quick_run):
     # the second run finds every stage cached: the thermal points are not recomputed
     stamp = {p: p.stat().st_mtime_ns for p in (quick_run / "cache" / "thermal_chain").glob("*.json")}
