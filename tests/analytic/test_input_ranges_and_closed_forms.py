@@ -258,6 +258,26 @@ def test_tooth_compliance_radius_range_and_rigid_ring_rim(case):
     np.testing.assert_array_equal(rigid.bending, soft.bending)
 
 
+@pytest.mark.parametrize("gear", ["sun", "ring"])
+def test_tooth_compliance_keeps_the_shape_of_its_radii(case, gear):
+    """The radii may come as a scalar or an array of any shape (the docstring's "array_like"):
+    each compliance has the radii's shape, and a radius gives the same four compliances alone,
+    in a flat list or in a 2 × 2 grid (the Gauss sums run over the quadrature axis only)."""
+    from planetherm.analytic.tooth_compliance import tooth_compliance, tooth_model
+
+    t = tooth_model(case.gearset, gear)
+    lo, hi = (t.tip_radius_m, t.root_radius_m) if t.internal else (max(t.base_radius_m, t.root_radius_m), t.tip_radius_m)
+    r = np.linspace(lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo), 4)
+    flat = tooth_compliance(t, r, 207e9, 0.3, 0.03)
+    grid = tooth_compliance(t, r.reshape(2, 2), 207e9, 0.3, 0.03)
+    one = tooth_compliance(t, float(r[2]), 207e9, 0.3, 0.03)
+    for name in ("bending", "shear", "axial", "fillet"):
+        f = getattr(flat, name)
+        assert getattr(grid, name).shape == (2, 2) and np.shape(getattr(one, name)) == ()
+        np.testing.assert_allclose(getattr(grid, name).ravel(), f, rtol=1e-14, atol=0.0)
+        assert float(getattr(one, name)) == pytest.approx(f[2], rel=1e-14), name
+
+
 # --------------------------------------------------------------------------- contact, geometry lookup
 def test_case_materials_of_a_case_with_one_material_per_gear():
     a, b, c = object(), object(), object()

@@ -171,7 +171,9 @@ def test_n1():
     no_chaos = cl.check_n1(OMEGA, ["P1"] * 6 + ["QP"] * 6, -np.ones(12))
     assert no_chaos.verdict == DOES_NOT_HOLD and "no chaotic" in no_chaos.evidence
     starts_chaotic = cl.check_n1(OMEGA, ["C"] + labels[1:], lle)
+    # the evidence names the lowest-Ω regime (chaotic here; the highest-Ω one is period-2)
     assert starts_chaotic.verdict == DOES_NOT_HOLD
+    assert "lowest-Omega regime is chaotic, not periodic" in starts_chaotic.evidence
     unknown = cl.check_n1(OMEGA, ["?"] * 12, lle)
     assert unknown.verdict == INCONCLUSIVE
     jsonable(ok)

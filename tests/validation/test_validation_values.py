@@ -154,8 +154,9 @@ def test_deformation_rows_by_hand():
     for (g, name), row in ((k, by_title[compare.FLANK_TITLES[k]]) for k in compare._flanks()):
         assert row[7] == ("no" if g == "planet" else "yes"), (g, name)
     held = by_title["ring (analytic: held by the housing)"]
-    # held: an − 1 µm − fe = −0.5, −0.5, −1, −0.5 µm: max 1, mean 0.625; none ≥ 0
-    assert held[3:5] == pytest.approx([1.0, 0.625], rel=1e-12)
+    # held: an − 1 µm − fe = −0.5, −0.5, −1, −0.5 µm: max 1, mean 0.625; none ≥ 0; in % of the
+    # FE's max |u| = 4 µm: 25, 15.625
+    assert held[3:7] == pytest.approx([1.0, 0.625, 25.0, 15.625], rel=1e-12)
     assert held[8] == "no (0 % of points)"
 
 
