@@ -39,6 +39,25 @@ def test_annulus_closed_forms():
     assert uf[0] < 0 and uf[1] == pytest.approx(0.0, abs=1e-15)
 
 
+def test_annulus_choices_read_from_a_case_file_compare_by_value():
+    """A boundary or plane read from a case file is a new string object, not the interned literal:
+    the choice must be compared by value. Uniform ΔT on a = 10, b = 30 mm: free, plane stress
+    u = αΔT r; free, plane strain u = (1+ν)αΔT r (ε_z = 0); outer wall held, u(b) = 0 and, from
+    the docstring's solution at r = a, u(a) = −(1+ν)αΔT (b² − a²) a / ((1−ν)b² + (1+ν)a²)."""
+    a, b = 0.01, 0.03
+    r = np.array([a, 0.02, b])
+    free, held = "".join(("fr", "ee")), "".join(("outer_", "fixed"))
+    stress, strain = "".join(("str", "ess")), "".join(("str", "ain"))
+    assert free is not "free" and strain is not "strain"  # noqa: F632 (the point of the test)
+    np.testing.assert_allclose(annulus_radial_displacement(r, DT, a, b, ALPHA, NU, boundary=free, plane=stress),
+                               ALPHA * DT * r, rtol=1e-12)
+    np.testing.assert_allclose(annulus_radial_displacement(r, DT, a, b, ALPHA, NU, boundary=free, plane=strain),
+                               (1 + NU) * ALPHA * DT * r, rtol=1e-12)
+    u = annulus_radial_displacement(r, DT, a, b, ALPHA, NU, boundary=held)
+    u_a = -(1 + NU) * ALPHA * DT * (b ** 2 - a ** 2) * a / ((1 - NU) * b ** 2 + (1 + NU) * a ** 2)
+    assert u[0] == pytest.approx(u_a, rel=1e-12) and u[2] == pytest.approx(0.0, abs=1e-15)
+
+
 @pytest.mark.parametrize("mesh", ["sun_planet", "planet_ring"])
 def test_uniform_backlash_change_is_j_alpha_dt(case, materials, mesh):
     """Uniform ΔT on gears and carrier: Δj = j α ΔT, exact and linearised (model.md §8)."""
