@@ -115,11 +115,15 @@ def test_end_face_regimes_by_hand():
     """model.md §4: laminar h = 0.308 k √(m+2) √Pr √(ω/ν) (radius independent), turbulent
     h = 0.0197 (m+2.6)^0.2 k Pr^0.6 (ω/ν)^0.8 r^0.6; ω = 0: no forced convection."""
     nu, pr, w = 2e-5, 0.017 * 2000 / 0.13, 100.0
-    r = np.array([0.02, 0.05])
+    # r_c = √(Re_c ν/ω) = √(2.5e5 · 2e-5 / 100) = 0.2236 m: two radii inside, one beyond, so that
+    # each forced regime differs from the local one somewhere
+    r = np.array([0.02, 0.05, 0.3])
     lam = 0.308 * 0.13 * 2.0 * math.sqrt(pr) * math.sqrt(w / nu)
-    np.testing.assert_allclose(convection.end_face_htc(w, r, OIL, "laminar"), [lam, lam], rtol=1e-13)
+    np.testing.assert_allclose(convection.end_face_htc(w, r, OIL, "laminar"), [lam, lam, lam], rtol=1e-13)
     turb = 0.0197 * 4.6 ** 0.2 * 0.13 * pr ** 0.6 * (w / nu) ** 0.8 * r ** 0.6
     np.testing.assert_allclose(convection.end_face_htc(w, r, OIL, "turbulent"), turb, rtol=1e-13)
+    np.testing.assert_allclose(convection.end_face_htc(w, r, OIL, "local"), [lam, lam, turb[2]], rtol=1e-13)
+    assert abs(turb[2] / lam - 1) > 0.1 and abs(turb[0] / lam - 1) > 0.1  # the regimes are apart
     z = convection.end_face_htc(0.0, r, OIL)
     assert z.shape == r.shape and np.all(z == 0.0)
 
