@@ -66,6 +66,9 @@ def test_tornado_titles_carry_the_output_unit_and_labels_face_away(tmp_path, mon
         # a bar to the right is labelled on its right, a bar to the left on its left
         ha = {round(t.get_position()[0], 6): t.get_ha() for t in ax.texts}
         assert ha == {2.5: "left", -0.5: "right"}
+        # bars of +2.5 and −0.5 start at zero change, and the reference line is drawn there
+        assert sorted((p.get_x(), p.get_width()) for p in ax.patches) == [(0.0, -0.5), (0.0, 2.5)]
+        assert [tuple(line.get_xdata()) for line in ax.lines] == [(0, 0)]
 
 
 def test_flank_normals_are_outward_unit_vectors():
