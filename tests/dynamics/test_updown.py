@@ -52,3 +52,19 @@ def test_duffing_up_and_down_sweeps_jump_at_the_folds(tmp_path):
     res.save(tmp_path)
     for name in ("updown.png", "branch.png", "amplitude.png", "updown_hysteresis.json"):
         assert (tmp_path / name).stat().st_size > 0
+
+
+def test_executor_names_read_from_a_command_line_are_compared_by_value():
+    """An executor name from argparse or a case file is a new string object, not the interned
+    literal: "process" (both sweeps in two worker processes) must still run and give the serial
+    sweeps' points bit for bit (the same compiled integration in another process)."""
+    factory = DuffingFactory("omega", **DUFFING)
+    values = 1.05 + 0.01 * np.arange(3)
+    serial = up_down_sweep(factory, values, executor="".join(("ser", "ial")), n_transient=200, n_record=8,
+                           lyapunov=None)
+    process = up_down_sweep(factory, values, executor="".join(("pro", "cess")), n_transient=200, n_record=8,
+                            lyapunov=None)
+    for a, b in ((serial.up, process.up), (serial.down, process.down)):
+        np.testing.assert_array_equal(a.strobe, b.strobe)
+    # the two directions meet different branches here (inside the hysteresis loop)
+    assert not np.array_equal(serial.up.strobe, serial.down.strobe)

@@ -97,6 +97,16 @@ def test_thermal_factories_never_clamp(limit):
                 fac.parameters(outside)
 
 
+def test_thermal_factory_cannot_change_after_its_cache_key_is_taken(limit):
+    # the dynamics stage keys a sweep's checkpoints by repr(factory) before the sweep runs; a
+    # factory that could be changed afterwards would file its points under another system's key
+    case, mats, dt, base, sweep = limit
+    fac = ThermalSweepFactory(base, "omega", tuple(sweep.x), thermal_tables(sweep), "backlash")
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        fac.reading = "physical"
+    assert fac == ThermalSweepFactory(base, "omega", tuple(sweep.x), thermal_tables(sweep), "backlash")
+
+
 def test_extension_speeds_cover_the_omega_range(limit):
     case, mats, dt, base, sweep = limit
     speeds = np.array(case.sweeps.speed_rad_per_s)
