@@ -162,7 +162,8 @@ def observed_order(r21: float, r32: float, eps21: float, eps32: float, *,
     eps21, eps32 : float
         ``phi2 - phi1`` and ``phi3 - phi2``, both non-zero.
     tol : float
-        Absolute tolerance on ``p``.
+        Stopping tolerance of the iteration: ``|p_new - p| <= tol * max(1, |p|)`` (absolute for
+        orders up to 1, relative above); also Brent's ``xtol`` in the fallback.
     max_iter : int
         Fixed-point iteration limit.
 

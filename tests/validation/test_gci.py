@@ -140,6 +140,28 @@ def test_observed_order_constant_ratio_is_roache():
     assert p == pytest.approx(2.0) and it == 1
 
 
+@pytest.mark.parametrize("tol", [1e-4, 1e-8])
+def test_observed_order_stops_where_its_tolerance_says(tol):
+    """φ = h² on h = 1, 2, 3 (r21 = 2, r32 = 1.5: unequal ratios, a contracting fixed point).
+    Celik et al. (2008) eqs. (3a)-(3c), iterated here by hand from p₀ = |ln(ε32/ε21)|/ln r21
+    (q = 0) until the documented rule |p_new − p| ≤ tol·max(1, |p|): the same iterate and the
+    same count must come out, and p within that tolerance of the exact order 2."""
+    r21, r32 = 2.0, 1.5
+    e21, e32 = 2.0 ** 2 - 1.0, 3.0 ** 2 - 2.0 ** 2
+    p, n = abs(math.log(e32 / e21)) / math.log(r21), 0
+    while True:
+        n += 1
+        p_new = abs(math.log(e32 / e21) + math.log((r21 ** p - 1) / (r32 ** p - 1))) / math.log(r21)
+        if abs(p_new - p) <= tol * max(1.0, abs(p)):
+            break
+        p = p_new
+    got, it = observed_order(r21, r32, e21, e32, tol=tol)
+    assert (got, it) == (p_new, n) and 2 < n < 500
+    # error ≤ last step · c/(1 − c) with the map's slope c = |g'(2)| = 0.280 (central difference,
+    # by hand) and the last step ≤ 2 tol: ≤ 0.78 tol
+    assert got == pytest.approx(2.0, abs=0.78 * tol)
+
+
 def test_celik_table_rows():
     g = grid_convergence(h2d((18000, 8000, 4500)), (6.063, 5.972, 5.863))
     headers, rows = celik_table({"reattachment length (-)": g})
