@@ -137,3 +137,16 @@ def test_chaos_needs_an_lle_that_exceeds_the_tolerance():
     at = classify_motion(x, 0.01, period=1.0, lle_tol=0.01)
     above = classify_motion(x, 0.0101, period=1.0, lle_tol=0.01)
     assert at.kind == "quasi-periodic" and above.kind == "chaotic"
+
+
+def test_zero_one_verdict_is_strict_at_its_threshold():
+    """Without an exponent the 0–1 test decides: chaotic only if K > threshold (the docstring's
+    strict inequality), so a motion whose K equals the threshold is quasi-periodic, and one just
+    below it chaotic. The points: a logistic-map orbit at r = 4 (chaotic, not periodic)."""
+    x = np.empty(2000)
+    x[0] = 0.3
+    for i in range(1, x.size):
+        x[i] = 4.0 * x[i - 1] * (1.0 - x[i - 1])
+    K = zero_one_test(x)
+    assert classify_motion(x, zero_one_threshold=K).kind == "quasi-periodic"
+    assert classify_motion(x, zero_one_threshold=np.nextafter(K, -np.inf)).kind == "chaotic"

@@ -130,3 +130,22 @@ def test_report_mesh_resolution_celik_and_two_grid_gci(monkeypatch):
     assert out.gci["order 2"] == pytest.approx(1.25 * abs(phi1 - phi2) / phi1 / (r21 ** 2 - 1), rel=1e-8)
     assert out.gci["flat"] == pytest.approx(3 * 0.001 / 1.001 / (r21 - 1), rel=1e-12)
     assert out.worst == ("flat", out.gci["flat"])
+
+
+def test_key_outputs_read_the_named_samples_of_a_chain_result():
+    """key_outputs on a hand-made chain result: the sun's hottest drive-flank temperature, its
+    bore temperature, the ring drive flank's FE displacement at its tip (the smallest radius: ring
+    teeth point inward) and the sun–planet backlash change at the sun's tip, the last position of
+    the line of action (A → E: the driving sun's tip meets the planet's root at E); µm at the edge."""
+    from types import SimpleNamespace
+
+    ring = SimpleNamespace(radius_m=np.array([0.0985, 0.094, 0.096]),
+                           fe_normal_displacement_m=np.array([-1e-6, -7e-6, -3e-6]))
+    res = SimpleNamespace(
+        gears={"sun": SimpleNamespace(drive_flank_temperature_k=np.array([350.0, 362.5, 355.0]), bore_temperature_k=340.0),
+               "ring": SimpleNamespace(loaded_flanks={"drive_flank": ring})},
+        meshes={"sun_planet": SimpleNamespace(position_m=np.array([1e-3, 5e-3, 9e-3]),
+                                              backlash_change_m=np.array([2e-6, 4e-6, 5.5e-6]))})
+    out = ms.key_outputs(res)
+    assert list(out) == list(ms.KEY_OUTPUTS)
+    assert list(out.values()) == pytest.approx([362.5, 340.0, -7.0, 5.5], rel=1e-14)
