@@ -4,8 +4,9 @@ Cosmic Ray generates and applies the mutants and runs the tests; this script onl
 commands per package, draws the sample (``tools/cr_sample_filter.py``, a Cosmic Ray filter) and
 turns a session into a score with its confidence interval. One package is one session
 (``tools/mutation/<package>.toml``: module path, test command of that layer and of the layers that
-read it, per-mutant timeout, sample size and seed). Mutants run one at a time, in place, on one
-core (the ``local`` distributor), so use a clean work tree and run nothing else in it meanwhile.
+read it, per-mutant timeout, sample size and seed). Mutants run one at a time, in place (the
+``local`` distributor; the tests themselves use the suite's pytest-xdist workers), so use a clean
+work tree and run nothing else in it meanwhile.
 
 Commands::
 
