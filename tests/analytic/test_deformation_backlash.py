@@ -1,4 +1,6 @@
 """Thermal deformation (model.md §6–7) and backlash change (§8)."""
+import sys
+
 import numpy as np
 import pytest
 
@@ -48,7 +50,7 @@ def test_annulus_choices_read_from_a_case_file_compare_by_value():
     r = np.array([a, 0.02, b])
     free, held = "".join(("fr", "ee")), "".join(("outer_", "fixed"))
     stress, strain = "".join(("str", "ess")), "".join(("str", "ain"))
-    assert free is not "free" and strain is not "strain"  # noqa: F632 (the point of the test)
+    assert free is not sys.intern("free") and strain is not sys.intern("strain")  # new objects
     np.testing.assert_allclose(annulus_radial_displacement(r, DT, a, b, ALPHA, NU, boundary=free, plane=stress),
                                ALPHA * DT * r, rtol=1e-12)
     np.testing.assert_allclose(annulus_radial_displacement(r, DT, a, b, ALPHA, NU, boundary=free, plane=strain),

@@ -270,7 +270,10 @@ def test_tooth_compliance_keeps_the_shape_of_its_radii(case, gear):
     from planetherm.analytic.tooth_compliance import tooth_compliance, tooth_model
 
     t = tooth_model(case.gearset, gear)
-    lo, hi = (t.tip_radius_m, t.root_radius_m) if t.internal else (max(t.base_radius_m, t.root_radius_m), t.tip_radius_m)
+    if t.internal:
+        lo, hi = t.tip_radius_m, t.root_radius_m
+    else:
+        lo, hi = max(t.base_radius_m, t.root_radius_m), t.tip_radius_m
     r = np.linspace(lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo), 4)
     flat = tooth_compliance(t, r, 207e9, 0.3, 0.03)
     grid = tooth_compliance(t, r.reshape(2, 2), 207e9, 0.3, 0.03)

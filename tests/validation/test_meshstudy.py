@@ -142,7 +142,8 @@ def test_key_outputs_read_the_named_samples_of_a_chain_result():
     ring = SimpleNamespace(radius_m=np.array([0.0985, 0.094, 0.096]),
                            fe_normal_displacement_m=np.array([-1e-6, -7e-6, -3e-6]))
     res = SimpleNamespace(
-        gears={"sun": SimpleNamespace(drive_flank_temperature_k=np.array([350.0, 362.5, 355.0]), bore_temperature_k=340.0),
+        gears={"sun": SimpleNamespace(drive_flank_temperature_k=np.array([350.0, 362.5, 355.0]),
+                                      bore_temperature_k=340.0),
                "ring": SimpleNamespace(loaded_flanks={"drive_flank": ring})},
         meshes={"sun_planet": SimpleNamespace(position_m=np.array([1e-3, 5e-3, 9e-3]),
                                               backlash_change_m=np.array([2e-6, 4e-6, 5.5e-6]))})
