@@ -86,6 +86,12 @@ def test_twin_well_duffing_period_doubling_cascade_matches_brute_force():
         # multiplier −1 at the located point, checked with the independent scipy monodromy
         M = scipy_monodromy(factory(sp.value), sp.state, sp.period_multiple)
         assert np.min(np.abs(np.linalg.eigvals(M) + 1.0)) < 1e-5
+        # the point reports that multiplier as the critical one, with its eigenvector (unit):
+        # M v = μ v with μ within 1e-5 of −1, so |M v + v| ≤ 1e-5 plus the two monodromies'
+        # difference (integration tolerances, ≪ 1e-5)
+        v = sp.eigenvector
+        assert abs(sp.critical + 1.0) < 1e-5 and np.linalg.norm(v) == pytest.approx(1.0, rel=1e-12)
+        assert np.linalg.norm(M @ v + v) < 2e-5
     # the branch switched to at the first doubling leads to the brute-force period-2 orbit
     doubled = [b for b in branch.all_branches() if b.period_multiple == 2][0]
     at = 0.275

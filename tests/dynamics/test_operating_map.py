@@ -51,6 +51,22 @@ def test_map_classes_match_the_twin_well_duffing_route_to_chaos(tmp_path):
                       checkpoint_dir=str(tmp_path / "ck"))
 
 
+def test_a_time_boxed_map_marks_its_missing_cells_and_resumes(tmp_path):
+    """max_new_points = 1 on a row of two speeds: one cell is computed, the other is marked
+    missing (motion code −1, no class of MOTION_TYPES) and the map says it is incomplete; a
+    second call computes only the missing cell and equals the map computed in one go."""
+    speeds, torques = [1.2, 1.25], [0.2]
+    kw = dict(executor="serial", n_transient=300, n_record=32)
+    part = operating_map(TwinWellMap(), speeds, torques, checkpoint_dir=str(tmp_path / "ck"),
+                         max_new_points=1, **kw)
+    assert not part.complete and part.computed == 1
+    assert sorted(part.motion[0].tolist())[0] == -1 and sorted(part.motion[0].tolist())[1] >= 0
+    rest = operating_map(TwinWellMap(), speeds, torques, checkpoint_dir=str(tmp_path / "ck"), **kw)
+    whole = operating_map(TwinWellMap(), speeds, torques, **kw)
+    assert rest.complete and rest.computed == 1
+    np.testing.assert_array_equal(rest.motion, whole.motion)
+
+
 def test_planetary_map_cells_equal_steady_responses_and_figure(tmp_path):
     """Each cell equals the steady response of the same system run alone (first cell of each
     row: same default initial state); Ω on the map follows ω_m/ω_n of the parameters."""
