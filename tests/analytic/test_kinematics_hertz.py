@@ -64,12 +64,12 @@ def test_load_share_iso_shape():
 
 def test_load_share_is_zero_outside_a_to_e():
     # the docstring's "outside A–E the share is 0", on both sides, for the line of action of a
-    # real mesh (A at 1.7 mm, E at 12.4 mm; the pair is out of contact 1 µm beyond either end)
+    # real mesh (A at 1.7 mm, E at 12.4 mm; the pair is out of contact 1 µm beyond either end),
+    # while A and E themselves carry their share: 1/3 (ISO/TR 13989-1) or 1/2 ("simple")
     a, b, d, e = 1.7e-3, 6.3e-3, 7.8e-3, 12.4e-3
-    for method in ("iso_tr_13989", "simple"):
+    for method, at_ends in (("iso_tr_13989", 1 / 3), ("simple", 0.5)):
         x = load_share([a - 1e-6, a, e, e + 1e-6, 2 * e], a, b, d, e, method)
-        np.testing.assert_allclose(x, [0.0, x[1], x[2], 0.0, 0.0], atol=0.0)
-        assert x[1] > 0 and x[2] > 0, method
+        np.testing.assert_allclose(x, [0.0, at_ends, at_ends, 0.0, 0.0], rtol=1e-15, atol=0.0)  # 2/3 − 1/3: 1 ulp
 
 
 def test_bad_inputs_raise_input_error():

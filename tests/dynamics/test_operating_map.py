@@ -60,7 +60,8 @@ def test_a_time_boxed_map_marks_its_missing_cells_and_resumes(tmp_path):
     part = operating_map(TwinWellMap(), speeds, torques, checkpoint_dir=str(tmp_path / "ck"),
                          max_new_points=1, **kw)
     assert not part.complete and part.computed == 1
-    assert sorted(part.motion[0].tolist())[0] == -1 and sorted(part.motion[0].tolist())[1] >= 0
+    missing, done = sorted(part.motion[0].tolist())
+    assert missing == -1 and done >= 0
     rest = operating_map(TwinWellMap(), speeds, torques, checkpoint_dir=str(tmp_path / "ck"), **kw)
     whole = operating_map(TwinWellMap(), speeds, torques, **kw)
     assert rest.complete and rest.computed == 1
