@@ -38,6 +38,9 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("analytic", "fem", "dynamics", "validation", "geometry", "core")
 _HUNK = re.compile(r"^@@ -\d+(?:,\d+)? \+(\d+)(?:,(\d+))? @@")
 SPLIT_AT = 20  # covering tests from which the default pytest-xdist workers pay off
+# test files that take minutes (the end-to-end quick run): their covering tests run only when the
+# others pass, so a mutant that a quick test kills does not wait for them (same verdict, sooner)
+LONG_FILES = ("tests/validation/test_pipeline.py",)
 
 
 def build(out: Path) -> None:
@@ -103,13 +106,22 @@ def run(map_path: Path, fallback: list[str]) -> int:
     if tests is None:
         return subprocess.run(fallback, cwd=ROOT).returncode
     print(f"cr_covered_tests: {len(tests)} covering tests", flush=True)
-    # a few tests run faster in one process than in pytest-xdist workers that each import the package
-    workers = ["-n", "0"] if len(tests) < SPLIT_AT else []
-    rc = subprocess.run([sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *workers, *tests],
-                        cwd=ROOT).returncode
+    quick = [t for t in tests if not t.startswith(LONG_FILES)]
+    rc = 0
+    for stage in (quick, [t for t in tests if t.startswith(LONG_FILES)]):
+        if stage and rc == 0:
+            rc = _pytest(stage)
     # 4: a node id of the map no longer exists (usage error), 5: nothing collected — a stale
     # map, not a failing test: the fallback decides
     return subprocess.run(fallback, cwd=ROOT).returncode if rc in (4, 5) else rc
+
+
+def _pytest(tests: list[str]) -> int:
+    """Exit code of the default suite's pytest on ``tests``, stopping at the first failure."""
+    # a few tests run faster in one process than in pytest-xdist workers that each import the package
+    workers = ["-n", "0"] if len(tests) < SPLIT_AT else []
+    return subprocess.run([sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *workers, *tests],
+                          cwd=ROOT).returncode
 
 
 def main(argv=None) -> int:

@@ -2,8 +2,9 @@
 import numpy as np
 import pytest
 
-from planetherm.dynamics import (classify_motion, detect_period, impact_state, largest_lyapunov,
+from planetherm.dynamics import (classify_motion, detect_period, impact_state,
                                  periodic_run, spectrum, zero_one_test)
+from planetherm.dynamics.analysis import best_period
 
 from dynamics_helpers import duffing, duffing_jac
 
@@ -150,3 +151,19 @@ def test_zero_one_verdict_is_strict_at_its_threshold():
     K = zero_one_test(x)
     assert classify_motion(x, zero_one_threshold=K).kind == "quasi-periodic"
     assert classify_motion(x, zero_one_threshold=np.nextafter(K, -np.inf)).kind == "chaotic"
+
+
+@pytest.mark.parametrize("pts, period", [
+    # defects by hand (scale max|P| = 1): d1 = 1, d2 = max(.15, .05, .1, 0) = .15, d3 = .9,
+    # d4 = max(.1, .05, .1) = .1: the best is d4, but d2 ≤ 2 d4, so the shorter period 2
+    ([0, 1, .15, 1, .1, 1, .2, 1, .2], 2),
+    # d2 = max(.21, .11, .11, .11) = .21, d4 = max(.1, 0, 0) = .1: d2 > 2 d4 (just), so period 4
+    ([0, 1, .21, 1, .1, 1, .21, 1, .1], 4),
+])
+def test_best_period_prefers_the_shortest_within_a_factor_two(pts, period):
+    """best_period (docstring): the smallest n ≤ n_max whose return defect is within a factor 2
+    of the best, so that a multiple of the period does not win by round-off. A contracting
+    motion (LLE < 0) that has not settled within tol is classified with it."""
+    assert best_period(np.array(pts, float), n_max=4) == period
+    cls = classify_motion(np.array(pts, float), -1.0, n_max=4, period=1.0)
+    assert (cls.kind, cls.period, cls.label) == ("periodic", period, f"period-{period}")

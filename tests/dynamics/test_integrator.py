@@ -224,3 +224,25 @@ def test_a_first_step_of_zero_or_below_is_chosen_automatically(method):
         np.testing.assert_array_equal(sol.y_final, auto.y_final)
     # a given positive first step is taken as the first step: a different step sequence
     assert integrate(lorenz, [1.0, 1.0, 1.0], (0.0, 2.0), LORENZ_P, first_step=1e-9, **kw).nfev != auto.nfev
+
+
+@ode_function
+def unit_rate(t, y, p, d):
+    """y' = 1: every Runge–Kutta step is exact (error estimate 0), so no step is rejected."""
+    d[0] = 1.0
+
+
+@pytest.mark.parametrize("method", ["rk45", "dop853"])
+def test_the_step_budget_stops_with_the_max_steps_status(method):
+    """``max_steps`` bounds the steps (the docstring of ``integrate``): with y' = 1, steps fixed
+    at 0.01 (first and largest step) and a budget of 10 steps on (0, 1), the solver stops with
+    status 1 ("Maximum number of steps exceeded.", scipy's wording) after exactly 10 accepted
+    steps, at y = 10 × 0.01 = 0.1 by hand; a budget of 100 steps reaches t = 1 with status 0."""
+    kw = dict(first_step=0.01, max_step=0.01, method=method)
+    short = integrate(unit_rate, [0.0], (0.0, 1.0), None, max_steps=10, **kw)
+    assert short.status == 1 and not short.success
+    assert short.message == "Maximum number of steps exceeded."
+    assert (short.naccepted, short.nrejected) == (10, 0)
+    assert short.y_final[0] == pytest.approx(0.1, abs=1e-15)
+    full = integrate(unit_rate, [0.0], (0.0, 1.0), None, max_steps=101, **kw)
+    assert full.status == 0 and full.y_final[0] == pytest.approx(1.0, abs=1e-13)
