@@ -282,7 +282,7 @@ def test_tooth_compliance_keeps_the_shape_of_its_radii(case, gear):
         f = getattr(flat, name)
         assert getattr(grid, name).shape == (2, 2) and np.shape(getattr(one, name)) == ()
         np.testing.assert_allclose(getattr(grid, name).ravel(), f, rtol=1e-14, atol=0.0)
-        assert float(getattr(one, name)) == pytest.approx(f[2], rel=1e-14), name
+        assert float(getattr(one, name)) == pytest.approx(f[2], rel=1e-14, abs=0), name
 
 
 # --------------------------------------------------------------------------- contact, geometry lookup

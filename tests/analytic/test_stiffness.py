@@ -96,9 +96,9 @@ def test_beam_integrals_reproduce_tian_closed_forms(case):
         alpha_1 = math.tan(math.acos(t.base_radius_m / rk)) - alpha_2  # Tian: α1 + α2 = tan α_K
         assert c.load_angle_rad[i] == pytest.approx(alpha_1, rel=1e-12)
         kb, ks, ka = _tian_closed_form(alpha_1, alpha_2, 207e9, 0.3, 0.03)
-        assert c.bending[i] == pytest.approx(kb, rel=1e-6)
-        assert c.shear[i] == pytest.approx(ks, rel=1e-6)
-        assert c.axial[i] == pytest.approx(ka, rel=1e-6)
+        assert c.bending[i] == pytest.approx(kb, rel=1e-6, abs=0)
+        assert c.shear[i] == pytest.approx(ks, rel=1e-6, abs=0)
+        assert c.axial[i] == pytest.approx(ka, rel=1e-6, abs=0)
 
 
 def test_sainsot_fillet_term(case):

@@ -18,7 +18,7 @@ def test_equal_uniform_rise_everywhere_gives_no_te_and_j_alpha_dt(case, material
                 carrier_delta_t_k=dt, carrier_expansion_per_k=alpha)
     uniform = {g: dt for g in GEARS}
     bl = an.backlash_change(case.gearset, mesh, materials, uniform, **held)
-    assert np.allclose(bl.exact_m, bl.nominal_m * alpha * dt, rtol=1e-9)
+    assert np.allclose(bl.exact_m, bl.nominal_m * alpha * dt, rtol=1e-9, atol=0)
     te = an.thermal_transmission_error(case.gearset, mesh, materials, uniform, 100.0, **held)
     # round-off only: below 1e-6 of the base-pitch growth ε p_b (2.7e-9 m; measured ~5e-18 m)
     growth = alpha * dt * mesh_geometry(case.gearset, mesh).base_pitch_m
@@ -41,10 +41,10 @@ def test_uniform_gear_1_against_cold_gear_2_te_is_the_pitch_mismatch_sawtooth(ca
     te = an.thermal_transmission_error(case.gearset, mesh, materials, delta_t, 100.0, load_sharing="equal", n_phase=n)
     f = g.contact_ratio % 1.0
     assert te.peak_to_peak_m == pytest.approx(dp * max(f, 1 - f), abs=2 * dp / n)
-    assert te.base_pitch_mismatch_m == pytest.approx(dp, rel=1e-9)
+    assert te.base_pitch_mismatch_m == pytest.approx(dp, rel=1e-9, abs=0)
     # with the potential-energy pair stiffness the load sharing is weighted, the mismatch the same
     te_k = an.thermal_transmission_error(case.gearset, mesh, materials, delta_t, 100.0)
-    assert te_k.base_pitch_mismatch_m == pytest.approx(dp, rel=1e-9)
+    assert te_k.base_pitch_mismatch_m == pytest.approx(dp, rel=1e-9, abs=0)
     assert 0 < te_k.peak_to_peak_m < dp
 
 
@@ -83,8 +83,8 @@ def test_backlash_uses_the_driven_gears_own_base_pitch(case, materials):
     s_b1 = rb * (float(tooth_thickness(gs, "sun", r)) / r + 2 * (np.tan(alpha_r) - alpha_r))
     expect = -eps * (s_b1 + 2 * g.operating_pressure_angle_rad * rb)
     bl = an.backlash_change(gs, "sun_planet", materials, {"sun": dt, "planet": 0.0, "ring": 0.0}, n=5)
-    assert np.allclose(bl.linearised_m, expect, rtol=1e-6)
-    assert np.allclose(bl.exact_m, expect, rtol=5 * eps)  # exact vs linearised: O(ε) relative
+    assert np.allclose(bl.linearised_m, expect, rtol=1e-6, atol=0)
+    assert np.allclose(bl.exact_m, expect, rtol=5 * eps, atol=0)  # exact vs linearised: O(ε) relative
 
 
 def test_static_load_sharing_separates_a_pair_whose_mismatch_exceeds_its_share():
@@ -100,7 +100,7 @@ def test_annulus_with_outer_wall_moved_by_the_housing():
     r = np.linspace(0.09, 0.11, 7)
     u = an.annulus_radial_displacement(r, 30.0, 0.09, 0.11, 1.15e-5, 0.3, "outer_fixed",
                                        outer_displacement_m=1.15e-5 * 30.0 * 0.11)
-    assert np.allclose(u, 1.15e-5 * 30.0 * r, rtol=1e-12)
+    assert np.allclose(u, 1.15e-5 * 30.0 * r, rtol=1e-12, atol=0)
     # cold housing (u(b) = 0): the toothed inner radius shrinks (model.md §6)
     u0 = an.annulus_radial_displacement(r, 30.0, 0.09, 0.11, 1.15e-5, 0.3, "outer_fixed")
     assert u0[0] < 0 and u0[-1] == pytest.approx(0.0, abs=1e-15)

@@ -60,10 +60,11 @@ def test_vtu_and_xdmf_export(solved, tmp_path):
     m = meshio.read(path)
     assert m.points.shape[0] == heat.mesh.nvertices
     assert set(m.point_data) >= {"T", "u", "sigma_xx", "sigma_yy", "sigma_xy", "von_mises"}
-    assert np.allclose(m.point_data["T"], heat.nodal_temperature)
-    assert np.allclose(m.point_data["u"][:, :2].T, elastic.nodal_displacement)
+    # float64 both ways: the written fields are the solved ones, to the bit
+    np.testing.assert_array_equal(m.point_data["T"], heat.nodal_temperature)
+    np.testing.assert_array_equal(m.point_data["u"][:, :2].T, elastic.nodal_displacement)
     p2 = write_xdmf(tmp_path / "gear.xdmf", heat=heat, elastic=elastic)
-    assert np.allclose(meshio.read(p2).point_data["T"], heat.nodal_temperature)
+    np.testing.assert_array_equal(meshio.read(p2).point_data["T"], heat.nodal_temperature)
 
 
 @pytest.mark.parametrize("shape", [(3, 4), (2,), (2, 0)])

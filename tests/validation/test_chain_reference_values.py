@@ -460,8 +460,8 @@ def test_backlash_default_carrier_expansion_is_the_planets():
         sign = -1.0 if mesh == "planet_ring" else 1.0
         da = 13e-6 * 40.0 * a
         expect = sign * 2 * math.sin(aw) * da
-        assert np.allclose(bl.linearised_m, expect, rtol=1e-9)
-        assert np.allclose(bl.exact_m, expect, rtol=da / a / math.tan(aw) ** 2)
+        assert np.allclose(bl.linearised_m, expect, rtol=1e-9, atol=0)
+        assert np.allclose(bl.exact_m, expect, rtol=da / a / math.tan(aw) ** 2, atol=0)
 
 
 @pytest.mark.parametrize("point", ["reference", "second"])

@@ -56,7 +56,9 @@ def test_fallback_grid_without_sign_change_gives_none():
     # below the fallback's grid): p = (1e-9 + q(p))/ln 2 with q(p) ~ p (ln 2 - ln 1.3)/2
     p_fp, _ = observed_order(2.0, 1.3, 1.0, -(1.0 + 1e-9))
     c = (math.log(2.0) - math.log(1.3)) / 2.0
-    assert p_fp == pytest.approx(1e-9 / (math.log(2.0) - c), rel=1e-6)
+    # the stop |Δp| ≤ tol = 1e-12 is absolute for p < 1; the map contracts by L = c/ln 2 ≈ 0.31,
+    # so the iterate is within L/(1 − L)·tol ≈ 4.5e-13 of the fixed point (q's linearisation: O(p²))
+    assert p_fp == pytest.approx(1e-9 / (math.log(2.0) - c), rel=0, abs=4.5e-13)
 
 
 def test_overflow_on_the_fallback_grid_is_skipped_not_raised():

@@ -71,11 +71,11 @@ def test_uniform_temperature_limit_backlash(case):
         g = mesh_geometry(case.gearset, mesh)
         uniform = {gear: dT for gear in ("sun", "planet", "ring")}
         hot = an.backlash_change(case.gearset, mesh, mats, uniform, carrier_delta_t_k=dT)
-        assert np.allclose(hot.exact_m, hot.nominal_m * alpha * dT, rtol=1e-6)
+        assert np.allclose(hot.exact_m, hot.nominal_m * alpha * dT, rtol=1e-6, atol=0)
         cold = an.backlash_change(case.gearset, mesh, mats, uniform)
         expect = hot.nominal_m * alpha * dT + sign * 2 * np.sin(g.operating_pressure_angle_rad) * alpha * dT * g.centre_distance_m
-        assert np.allclose(cold.linearised_m, expect, rtol=1e-6)
-        assert np.allclose(cold.exact_m, expect, rtol=5e-3)
+        assert np.allclose(cold.linearised_m, expect, rtol=1e-6, atol=0)
+        assert np.allclose(cold.exact_m, expect, rtol=5e-3, atol=0)
 
 
 def test_reference_state_defaults_and_preheat_split(result, case):
@@ -88,7 +88,7 @@ def test_reference_state_defaults_and_preheat_split(result, case):
     alpha = case.material.thermal_expansion_per_k
     for m in result.meshes.values():
         j = m.backlash_nominal_m
-        assert np.allclose(m.backlash_change_preheat_m, j * alpha * (t_oil - t_asm), rtol=1e-6)
+        assert np.allclose(m.backlash_change_preheat_m, j * alpha * (t_oil - t_asm), rtol=1e-6, atol=0)
 
 
 def test_held_ring_at_the_housing_temperature_is_stress_free(case, coarse):
