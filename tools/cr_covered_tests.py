@@ -4,8 +4,11 @@ A test that never executes a line cannot see a change of that line, so running t
 cover it (in the default suite's order, stopping at the first failure) kills what the whole suite
 kills — at a fraction of the cost (this is the coverage-based test selection of mutmut 3 and
 PIT). The map from line to tests comes from one run of the default suite under coverage.py with
-per-test contexts (pytest-cov's ``--cov-context=test``; a fixture's set-up is recorded under the
-test that triggered it). Where the map cannot be trusted the whole fallback command runs instead:
+per-test contexts (pytest-cov's ``--cov-context=test``). A fixture's set-up is recorded under the
+test that triggered it, but a module- or session-scoped fixture serves later tests too (a chain
+result built once per module, read by every test of it): a line run in a test's set-up therefore
+selects every test that shares one of that test's wider-scoped fixtures (the fixture map, from a
+collection pass). Where the map cannot be trusted the whole fallback command runs instead:
 
 * a line executed at import time (context ``""``: module constants, default arguments,
   decorators, class bodies) — its value reaches tests that never execute it;
@@ -44,7 +47,10 @@ LONG_FILES = ("tests/validation/test_pipeline.py",)
 
 
 def build(out: Path) -> None:
-    """Run the default suite under coverage with per-test contexts; write {file: {line: [tests]}}."""
+    """Run the default suite under coverage with per-test contexts and collect its fixtures; write
+    ``{"lines": {file: {line: [tests]}}, "setup": {file: {line: [tests]}}, "fixtures": {test: [ids]}}``
+    (``setup``: the tests whose set-up ran the line; ``fixtures``: each test's fixtures wider than
+    function scope)."""
     import coverage
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -56,15 +62,47 @@ def build(out: Path) -> None:
             raise SystemExit(f"pytest exited with {done.returncode}: no map written")
         data = coverage.CoverageData(basename=str(data_file))
         data.read()
-        table = {}
+        lines_map, setup_map = {}, {}
         for path in data.measured_files():
             rel = Path(path).resolve().relative_to(ROOT).as_posix()
-            lines = {}
+            lines, setup = {}, {}
             for line, contexts in data.contexts_by_lineno(path).items():
-                # "tests/x.py::test_y[p]|run" → the node id; "" is import time
+                # "tests/x.py::test_y[p]|run" (or "|setup", "|teardown") → the node id; "" is import time
                 lines[str(line)] = sorted({c.rsplit("|", 1)[0] for c in contexts})
-            table[rel] = lines
-    out.write_text(json.dumps(table))
+                in_setup = sorted({c.rsplit("|", 1)[0] for c in contexts if c.endswith("|setup")})
+                if in_setup:
+                    setup[str(line)] = in_setup
+            lines_map[rel], setup_map[rel] = lines, setup
+    out.write_text(json.dumps({"lines": lines_map, "setup": setup_map, "fixtures": _wide_fixtures()}))
+
+
+class _FixtureRecorder:
+    """pytest plugin: each collected test's fixtures of module, class, package or session scope."""
+
+    def __init__(self):
+        self.fixtures: dict[str, list[str]] = {}
+
+    def pytest_collection_finish(self, session):
+        for item in session.items:
+            info = getattr(item, "_fixtureinfo", None)  # pytest's own record of the fixture closure
+            defs = info.name2fixturedefs if info else {}
+            self.fixtures[item.nodeid] = sorted(
+                f"{d[-1].baseid}::{name}" for name, d in defs.items() if d and d[-1].scope != "function")
+
+
+def _wide_fixtures() -> dict[str, list[str]]:
+    import pytest
+
+    rec = _FixtureRecorder()
+    cwd = os.getcwd()
+    os.chdir(ROOT)
+    try:
+        code = pytest.main(["--collect-only", "-q", "-p", "no:cacheprovider", "-n", "0"], plugins=[rec])
+    finally:
+        os.chdir(cwd)
+    if code != 0:
+        raise SystemExit(f"test collection exited with {code}: no map written")
+    return rec.fixtures
 
 
 def mutated_lines() -> dict[str, list[int]]:
@@ -83,18 +121,42 @@ def mutated_lines() -> dict[str, list[int]]:
 
 
 def select(table: dict, changed: dict[str, list[int]]) -> list[str] | None:
-    """Node ids of the tests that execute a changed line, or None when the map cannot decide."""
+    """Node ids of the tests that execute a changed line, or None when the map cannot decide.
+
+    ``table`` is the map of :func:`build` (a map of the older form ``{file: {line: [tests]}}``
+    has no set-up record and selects only the executing tests)."""
     if not changed:
         return None
+    lines_map = table.get("lines", table)
+    setup_map = table.get("setup", {})
+    sharing = _sharing(table.get("fixtures", {}))
     tests: set[str] = set()
     for path, lines in changed.items():
-        per_line = table.get(path, {})
+        per_line = lines_map.get(path, {})
         for line in lines:
             contexts = per_line.get(str(line))
             if not contexts or "" in contexts:
                 return None
             tests.update(contexts)
+            for test in setup_map.get(path, {}).get(str(line), ()):
+                tests.update(sharing(test))
     return sorted(tests)
+
+
+def _sharing(fixtures: dict[str, list[str]]):
+    """test → the tests that share one of its wider-scoped fixtures (itself included)."""
+    users: dict[str, set[str]] = {}
+    for test, ids in fixtures.items():
+        for f in ids:
+            users.setdefault(f, set()).add(test)
+
+    def sharing(test: str) -> set[str]:
+        out = {test}
+        for f in fixtures.get(test, ()):
+            out |= users[f]
+        return out
+
+    return sharing
 
 
 def run(map_path: Path, fallback: list[str]) -> int:

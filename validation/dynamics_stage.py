@@ -243,6 +243,12 @@ def _representatives(values, labels, k=3):
     return sorted((v, lab) for lab, (_, v) in chosen)
 
 
+def _within(omegas, lo, hi):
+    """The Ω of ``omegas`` in [lo, hi], ends included up to round-off (1e-9 relative): the Ω of
+    the first and last thermal points, recomputed from their speeds, may differ in the last bits."""
+    return omegas[(omegas >= lo * (1 - 1e-9)) & (omegas <= hi * (1 + 1e-9))]
+
+
 def _torque_base(case, base, sweep, omega):
     t0 = float(np.min(sweep.x))
     tb = original_parameters(case, _nearest(sweep, t0), t0)
@@ -275,7 +281,7 @@ def run_dynamics_stage(case, prof, speed_sweep, torque_sweep, outdir: Path, cach
             speed_sweep = merge_sweeps(speed_sweep, pts, ext)
     covered = (base.omega_from_sun_speed(float(np.min(speed_sweep.x))),
                base.omega_from_sun_speed(float(np.max(speed_sweep.x))))
-    thermal_omegas = omegas[(omegas >= covered[0] * (1 - 1e-9)) & (omegas <= covered[1] * (1 + 1e-9))]
+    thermal_omegas = _within(omegas, *covered)
     executor = "dask" if scheduler else "process"
     results = {}
     factories = {}

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import planetherm
-from planetherm.dynamics import (IndexSweep, MeshStiffness, bifurcation, pack_parameters,
+from planetherm.dynamics import (IndexSweep, MeshStiffness, bifurcation, mesh_quantities, pack_parameters,
                                  planetary_parameters, planetary_rhs, reference_parameters)
 from planetherm.geometry import mesh_phasing
 
@@ -199,3 +199,25 @@ def test_mesh_damping_forces_in_the_equations_of_motion():
     # PR meshes only: m_p ẍ_pi = −F_r, m_c ẍ_c = +N F_r → ẅ_i = −(m_e/m_p)F̄ − (m_e/m_c)N F̄, z̈ = −2(m_e/m_c)N F̄
     assert a[0] == pytest.approx(-2 * (me / mc) * n * f, rel=1e-9)
     assert np.allclose(a[1:], -(me / mp) * f - (me / mc) * n * f, rtol=1e-9)
+
+
+def test_mesh_quantities_report_each_meshs_deflection_rate_and_force():
+    # the post-processed mesh table (mesh_quantities) against model.md §9 by hand, without
+    # backlash (f = δ) or transmission error: δ̄_s = z̄ − w̄_i, δ̄_r = w̄_i and their rates from
+    # z̄', w̄_i'; F̄ = κ f + c̄ δ̄' with κ = k/k̄ (1 for SP, 7/5 for PR), c̄_sp = 2ζ and
+    # c̄_pr = 2ζ√(k_pr m_p)/(m_e ω_n) (the damping of the test above)
+    zeta = 0.06
+    params = reference_parameters(half_backlash_m=0.0, friction_coefficient=0.0, damping_ratio=zeta,
+                                  sun_planet_stiffness=MeshStiffness.constant(5e8),
+                                  planet_ring_stiffness=MeshStiffness.constant(7e8))
+    n, me, mp = params.n_planets, params.equivalent_mass_kg, params.planet_mass_kg
+    c_pr = 2 * zeta * math.sqrt(7e8 * mp) / (me * params.natural_frequency_rad_per_s)
+    z, w, zd, wd = 0.2, 0.05, 0.3, -0.1
+    y = np.concatenate([[z], np.full(n, w), [zd], np.full(n, wd)])
+    q = mesh_quantities(pack_parameters(params), [0.0], y[None, :])
+    sp, pr = q.mesh("sun_planet"), q.mesh("planet_ring")
+    for name, d, delta, rate, kap, c in (("SP", sp, z - w, zd - wd, 1.0, 2 * zeta), ("PR", pr, w, wd, 1.4, c_pr)):
+        for field, value in (("deflection", delta), ("deflection_rate", rate), ("stiffness", kap),
+                             ("force", kap * delta + c * rate)):
+            np.testing.assert_allclose(d[field], np.full((1, n), value), rtol=1e-12, atol=0,
+                                       err_msg=f"{name} {field}")

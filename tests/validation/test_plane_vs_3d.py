@@ -89,6 +89,22 @@ def test_stated_flank_errors_are_those_of_the_three_models(stated, case):
             assert cells[6] > cells[4]          # plane strain is the wrong limit for a free gear
 
 
+def test_stated_chain_differences_are_those_of_the_two_chains(stated):
+    """The section's Δj and k_c differences, recomputed from their definition: the largest
+    |plane stress − 3D| of each mesh's Δj(s), in % of the largest 3D |Δj|, and |Δk_c|/k_c(3D) in %;
+    the text states the larger mesh of each to 2 and 3 decimals."""
+    (stress, _, solid), st, text = stated
+    expect = {}
+    for mesh, short in (("sun_planet", "sp"), ("planet_ring", "pr")):
+        a, b = stress.meshes[mesh], solid.meshes[mesh]
+        dj_a, dj_b = np.asarray(a.backlash_change_m), np.asarray(b.backlash_change_m)
+        expect[f"dj_{short}"] = 100 * np.max(np.abs(dj_a - dj_b)) / np.max(np.abs(dj_b))
+        expect[f"kc_{short}"] = 100 * abs(a.stiffness_coupled_n_per_m / b.stiffness_coupled_n_per_m - 1)
+    assert st.chain_differences == pytest.approx(expect, rel=1e-9, abs=0)
+    dj, kc = max(expect["dj_sp"], expect["dj_pr"]), max(expect["kc_sp"], expect["kc_pr"])
+    assert f"changes Δj by at most {dj:.2f} % and the coupled stiffness by at most {kc:.3f} %" in html.unescape(text)
+
+
 def test_stated_bulk_temperatures_and_d1(stated, case):
     (stress, strain, solid), st, text = stated
     gs, t_oil = case.gearset, case.lubricant.inlet_temperature_k

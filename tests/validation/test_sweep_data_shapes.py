@@ -37,3 +37,20 @@ def test_arrays_of_different_lengths_are_refused():
         sweep_dataset(ThermalSweep("speed", np.array([100.0, 200.0]), pts), fixed=100.0)
     assert exc.value.field == "sweep points' sun_planet_position_m"
     assert exc.value.allowed.startswith("one shape at every point")
+
+
+def test_axes_without_a_coordinate_field_get_their_documented_coordinates():
+    """Stiffness samples are uniform on one mesh period and the Fourier series are numbered from 1
+    (MeshResult's docs): sweep_dataset builds those coordinates itself, k/K for k = 0..K−1 and
+    1..K, dimensionless ("1"), as no field of the result carries them."""
+    pts = (make_point(1.0), make_point(2.0))
+    ds = sweep_dataset(ThermalSweep("torque", np.array([100.0, 200.0]), pts), fixed=500.0)
+    k = AXIS_LENGTH["stiffness_phase"]
+    for mesh in ("sun_planet", "planet_ring"):
+        phase = ds.coords[f"stiffness_phase_{mesh}"]
+        np.testing.assert_array_equal(phase.values, np.arange(k) / k)
+        assert phase.attrs == {"units": "1", "long_name": "mesh-cycle phase of the stiffness samples"}
+    for dim in ("stiffness_harmonic", "te_harmonic"):
+        coord = ds.coords[dim]
+        np.testing.assert_array_equal(coord.values, np.arange(1, AXIS_LENGTH[dim] + 1))
+        assert coord.attrs["units"] == "1"

@@ -117,6 +117,21 @@ def test_representative_speed_is_the_middle_of_the_longest_run():
     # runs by hand: P1 on indices 0–5 (middle 2), P2 on 6–9 (middle 7), C on 10 alone
     assert _representatives(omega, labels, k=3) == [(2.0, "P1"), (7.0, "P2"), (10.0, "C")]
     assert _representatives(omega, labels, k=2) == [(2.0, "P1"), (7.0, "P2")]
+    # a label in two runs is represented by its longer one, whichever comes first and whatever
+    # the Ω values (dimensionless, below 1 here): P1 on 0–2 (middle 1) beats P1 on 4 alone
+    labels = ["P1"] * 3 + ["C"] + ["P1"] + ["C"] * 2
+    omega = np.linspace(0.1, 0.7, 7)
+    assert _representatives(omega, labels) == [(omega[1], "P1"), (omega[5], "C")]
+
+
+def test_the_readings_run_on_the_omegas_the_thermal_points_cover():
+    """The thermal readings' Ω diagram keeps the Ω in [Ω_lo, Ω_hi] of the thermal points, the ends
+    included up to 1e-9 relative (round-off of the speed → Ω conversion), and nothing beyond."""
+    from planetherm.validation.dynamics_stage import _within
+
+    lo, hi = 0.8, 1.6
+    omegas = np.array([0.5, lo * (1 - 2e-9), lo * (1 - 5e-10), lo, 1.2, hi, hi * (1 + 5e-10), hi * (1 + 2e-9), 2.0])
+    np.testing.assert_array_equal(_within(omegas, lo, hi), omegas[2:7])
 
 
 def test_line_fit_of_exact_constant_data_has_unit_r2():
