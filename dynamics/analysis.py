@@ -48,6 +48,10 @@ def spectrum(t, x, window="hann"):
 
 
 def _period_defects(points, n_max, scale=None):
+    if isinstance(n_max, bool) or not isinstance(n_max, (int, np.integer)) or n_max < 1:
+        from planetherm.errors import InputError
+
+        raise InputError("n_max", n_max, "an integer >= 1 (forcing periods)")
     pts = np.asarray(points, float)
     if pts.ndim == 1:
         pts = pts[:, None]

@@ -167,3 +167,16 @@ def test_best_period_prefers_the_shortest_within_a_factor_two(pts, period):
     assert best_period(np.array(pts, float), n_max=4) == period
     cls = classify_motion(np.array(pts, float), -1.0, n_max=4, period=1.0)
     assert (cls.kind, cls.period, cls.label) == ("periodic", period, f"period-{period}")
+
+
+@pytest.mark.parametrize("n_max", [0, -3, 2.5, True])
+def test_a_period_limit_below_one_is_refused_by_name(n_max):
+    """n_max counts forcing periods: an integer >= 1, else an InputError naming it (not NumPy's
+    "zero-size array" from deep inside best_period)."""
+    from planetherm.errors import InputError
+
+    pts = np.tile([0.0, 1.0], 50)
+    for f in (detect_period, best_period):
+        with pytest.raises(InputError, match="n_max") as exc:
+            f(pts, n_max=n_max)
+        assert exc.value.field == "n_max" and exc.value.value == n_max

@@ -1,4 +1,6 @@
 """Bifurcation data files without a pipeline: an empty diagram still writes a valid file."""
+import math
+
 import numpy as np
 import xarray as xr
 
@@ -40,3 +42,7 @@ def test_half_backlash_of_a_diagram_is_planet_one_s(tmp_path):
     with xr.open_dataset(path, engine="h5netcdf") as ds:
         np.testing.assert_allclose(ds["half_backlash_m"].values, [[41e-6, 31e-6]], rtol=1e-12)
         np.testing.assert_allclose(ds["half_backlash_dimensionless"].values, [[0.82, 0.62]], rtol=1e-12)
+        # the exponent per second from the one per τ = ω_n t: λ_s = λ_τ ω_n, ω_n = √(k̄/m_e) (model.md §9)
+        w_n = math.sqrt(p.reference_stiffness / p.equivalent_mass_kg)
+        np.testing.assert_allclose(ds["lle_per_s"].values, [-0.1 * w_n], rtol=1e-12, atol=0)
+        assert ds["lle_per_s"].attrs["units"] == "1/s"

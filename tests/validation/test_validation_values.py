@@ -2,7 +2,6 @@
 unchecked: plane-vs-3D error, sensitivity table and tornado figure, flank normals, claim numbers.
 Each reference is worked out here by hand from the definition.
 """
-import math
 
 import numpy as np
 import pytest
