@@ -129,3 +129,22 @@ def test_default_outside_distance_is_two_median_edge_lengths():
     assert cells[0] >= 0
     with pytest.raises(ValueError, match="farther than"):
         loc.locate(np.array([[1.0 + 1.05 * limit], [0.5]]))
+
+
+def test_curved_locator_inverts_the_isoparametric_map_to_round_off():
+    """On a quadratic (curved) annulus mesh the affine guess misses by the edges' sagitta, so the
+    locator refines the reference coordinates by Newton's method on the isoparametric map
+    (PointLocator._inverse): mapped back, F(X) must be the point to round-off. Tolerance: Newton
+    stops at |ΔX| < 1e-13 in reference units, which is < 1e-13 × the element size (< 0.03 m) in
+    metres; the affine guess alone is off by up to 3 mm on these coarse curved cells."""
+    from planetherm.fem.points import PointLocator
+    from planetherm.fem.simple_meshes import annulus_mesh
+
+    mesh = annulus_mesh(0.05, 0.11, 2, curved=True)
+    loc = PointLocator(mesh)
+    rng = np.random.default_rng(7)
+    r, th = rng.uniform(0.052, 0.108, 40), rng.uniform(0.0, 2 * np.pi, 40)
+    x = np.vstack([r * np.cos(th), r * np.sin(th)])
+    cells, X = loc.locate(x, outside="raise")
+    back = loc.mapping.F(X[:, :, None], cells)[:, :, 0]
+    np.testing.assert_allclose(back, x, rtol=0, atol=1e-13 * 0.03)
