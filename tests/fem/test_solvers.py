@@ -131,3 +131,37 @@ def test_release_cache_drops_what_solve_linear_kept():
     assert "hierarchy" not in cache and cache == {"other": 1}
     release_cache(None)
     release_cache({})
+
+
+def test_pardiso_symmetric_storage_is_the_upper_triangle():
+    """PARDISO's real symmetric mode reads the upper triangle with the diagonal, rows sorted
+    (MKL manual, "Sparse matrix storage formats"): _upper_csr of an unsorted CSR matrix must be
+    scipy's triu of it, entry for entry. Needs no pypardiso."""
+    import scipy.sparse as sp
+
+    from planetherm.fem.solvers import _upper_csr
+
+    rng = np.random.default_rng(3)
+    B = sp.random(30, 30, density=0.2, random_state=rng, format="csr")
+    A = (B + B.T + sp.identity(30)).tocsr()
+    A.indices, A.data = A.indices.copy(), A.data.copy()
+    A.has_sorted_indices = False
+    for r in range(30):  # reverse each row's column order: unsorted storage
+        lo, hi = A.indptr[r], A.indptr[r + 1]
+        A.indices[lo:hi], A.data[lo:hi] = A.indices[lo:hi][::-1].copy(), A.data[lo:hi][::-1].copy()
+    U = _upper_csr(A)
+    ref = sp.triu(A, format="csr")
+    ref.sort_indices()
+    np.testing.assert_array_equal(U.indptr, ref.indptr)
+    np.testing.assert_array_equal(U.indices, ref.indices)
+    np.testing.assert_array_equal(U.data, ref.data)
+
+
+def test_pardiso_controls_are_the_documented_ones():
+    """The controls the solvers module documents (MKL manual numbering): iparm(1) = 1 (use the
+    given values, not the defaults), iparm(2) = 3 (OpenMP nested-dissection ordering) and
+    iparm(24) = 1 (two-level factorisation), no scaling or matching (iparm(11) = iparm(13) = 0,
+    SPD), pivot perturbation 1e-8 (iparm(10) = 8), up to 2 refinement steps (iparm(8) = 0)."""
+    from planetherm.fem.solvers import PARDISO_IPARM
+
+    assert {k: PARDISO_IPARM[k] for k in (1, 2, 8, 10, 11, 13, 24)} == {1: 1, 2: 3, 8: 0, 10: 8, 11: 0, 13: 0, 24: 1}
