@@ -244,5 +244,5 @@ def test_the_step_budget_stops_with_the_max_steps_status(method):
     assert short.message == "Maximum number of steps exceeded."
     assert (short.naccepted, short.nrejected) == (10, 0)
     assert short.y_final[0] == pytest.approx(0.1, abs=1e-15)
-    full = integrate(unit_rate, [0.0], (0.0, 1.0), None, max_steps=101, **kw)
-    assert full.status == 0 and full.y_final[0] == pytest.approx(1.0, abs=1e-13)
+    full = integrate(unit_rate, [0.0], (0.0, 1.0), None, max_steps=100, **kw)
+    assert full.status == 0 and full.naccepted == 100 and full.y_final[0] == pytest.approx(1.0, abs=1e-13)

@@ -174,6 +174,17 @@ def _velocity_response(params, zd, wd):
     return (d1 - d0)[n + 1:]
 
 
+def _damped_constant_meshes(zeta=0.06):
+    """No backlash or friction, constant k_sp = 5e8 and k_pr = 7e8 N/m, damping ratio ζ; with the
+    dimensionless planet–ring damping c̄_pr = 2ζ√(k_pr m_p)/(m_e ω_n) (dynamics/model.py docstring)."""
+    params = reference_parameters(half_backlash_m=0.0, friction_coefficient=0.0, damping_ratio=zeta,
+                                  sun_planet_stiffness=MeshStiffness.constant(5e8),
+                                  planet_ring_stiffness=MeshStiffness.constant(7e8))
+    c_pr = 2 * zeta * math.sqrt(7e8 * params.planet_mass_kg) / (params.equivalent_mass_kg
+                                                                  * params.natural_frequency_rad_per_s)
+    return params, zeta, c_pr
+
+
 def test_mesh_damping_forces_in_the_equations_of_motion():
     # model.md §9: ζ = c/(2 m_e ω_n), ω_n = √(k̄/m_e), k̄ = mean k_sp → dimensionless SP damping
     # c̄_sp = c/(m_e ω_n) = 2ζ. Planet–ring: c = 2ζ√(k_pr m_p) (dynamics/model.py docstring) →
@@ -181,10 +192,7 @@ def test_mesh_damping_forces_in_the_equations_of_motion():
     # acts at rest: z̄' = v loads every SP mesh with F̄ = c̄_sp v, so (relative coordinates,
     # z̈ = ẍ_s − 2ẍ_c, ẅ_i = ẍ_pi − ẍ_c) Δz̄'' = −(m_e/m_s) N F̄ − 2(m_e/m_c) N F̄ and
     # Δw̄_i'' = (m_e/m_p) F̄ − (m_e/m_c) N F̄; z̄' = w̄' = v loads only the PR meshes.
-    zeta = 0.06
-    params = reference_parameters(half_backlash_m=0.0, friction_coefficient=0.0, damping_ratio=zeta,
-                                  sun_planet_stiffness=MeshStiffness.constant(5e8),
-                                  planet_ring_stiffness=MeshStiffness.constant(7e8))
+    params, zeta, c_pr = _damped_constant_meshes()
     n, me = params.n_planets, params.equivalent_mass_kg
     ms, mp, mc = params.sun_mass_kg, params.planet_mass_kg, params.carrier_mass_kg
     assert params.reference_stiffness == pytest.approx(5e8, rel=1e-12)
@@ -192,13 +200,12 @@ def test_mesh_damping_forces_in_the_equations_of_motion():
     f = 2 * zeta * v
     a = _velocity_response(params, v, 0.0)
     assert a[0] == pytest.approx(-(me / ms) * n * f - 2 * (me / mc) * n * f, rel=1e-9)
-    assert np.allclose(a[1:], (me / mp) * f - (me / mc) * n * f, rtol=1e-9)
-    c_pr = 2 * zeta * math.sqrt(7e8 * mp) / (me * params.natural_frequency_rad_per_s)
+    assert np.allclose(a[1:], (me / mp) * f - (me / mc) * n * f, rtol=1e-9, atol=0)
     f = c_pr * v
     a = _velocity_response(params, v, v)
     # PR meshes only: m_p ẍ_pi = −F_r, m_c ẍ_c = +N F_r → ẅ_i = −(m_e/m_p)F̄ − (m_e/m_c)N F̄, z̈ = −2(m_e/m_c)N F̄
     assert a[0] == pytest.approx(-2 * (me / mc) * n * f, rel=1e-9)
-    assert np.allclose(a[1:], -(me / mp) * f - (me / mc) * n * f, rtol=1e-9)
+    assert np.allclose(a[1:], -(me / mp) * f - (me / mc) * n * f, rtol=1e-9, atol=0)
 
 
 def test_mesh_quantities_report_each_meshs_deflection_rate_and_force():
@@ -206,12 +213,8 @@ def test_mesh_quantities_report_each_meshs_deflection_rate_and_force():
     # backlash (f = δ) or transmission error: δ̄_s = z̄ − w̄_i, δ̄_r = w̄_i and their rates from
     # z̄', w̄_i'; F̄ = κ f + c̄ δ̄' with κ = k/k̄ (1 for SP, 7/5 for PR), c̄_sp = 2ζ and
     # c̄_pr = 2ζ√(k_pr m_p)/(m_e ω_n) (the damping of the test above)
-    zeta = 0.06
-    params = reference_parameters(half_backlash_m=0.0, friction_coefficient=0.0, damping_ratio=zeta,
-                                  sun_planet_stiffness=MeshStiffness.constant(5e8),
-                                  planet_ring_stiffness=MeshStiffness.constant(7e8))
-    n, me, mp = params.n_planets, params.equivalent_mass_kg, params.planet_mass_kg
-    c_pr = 2 * zeta * math.sqrt(7e8 * mp) / (me * params.natural_frequency_rad_per_s)
+    params, zeta, c_pr = _damped_constant_meshes()
+    n = params.n_planets
     z, w, zd, wd = 0.2, 0.05, 0.3, -0.1
     y = np.concatenate([[z], np.full(n, w), [zd], np.full(n, wd)])
     q = mesh_quantities(pack_parameters(params), [0.0], y[None, :])
