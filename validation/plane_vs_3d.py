@@ -26,7 +26,7 @@ import numpy as np
 
 from planetherm.validation.compare import MODEL_TITLES, _flanks, d1_results, largest_magnitude, model_results
 
-__all__ = ["FlankError", "GearTemperature", "PlaneVs3D", "plane_vs_3d_statement", "add_section",
+__all__ = ["FlankError", "GearTemperature", "MeshDifference", "PlaneVs3D", "plane_vs_3d_statement", "add_section",
            "reference_operating_point", "statement_from_results", "SIZE_FACTOR", "LAYERS"]
 
 #: resolution of the statement's three models (module notes)
@@ -66,6 +66,16 @@ class GearTemperature:
 
 
 @dataclass(frozen=True)
+class MeshDifference:
+    """One mesh: the plane chain's difference from the 3D chain, in % of the 3D value — the largest
+    |Δj(plane) − Δj(3D)| along the mesh cycle in % of the largest 3D |Δj|, and |Δk_c| in % of k_c(3D)."""
+
+    mesh: str
+    backlash_change_pct: float
+    coupled_stiffness_pct: float
+
+
+@dataclass(frozen=True)
 class PlaneVs3D:
     """The statement (module notes). Speeds in rad/s, torques in N·m, times in s."""
 
@@ -80,7 +90,7 @@ class PlaneVs3D:
     d1_3d: object
     seconds_3d: dict
     nodes_3d: dict
-    chain_differences: dict
+    chain_differences: tuple    # of MeshDifference, sun–planet then planet–ring
 
     @property
     def d1_depends_on_model(self) -> bool:
@@ -95,15 +105,15 @@ def _rel(a, ref):
 
 
 def _chain_differences(stress, solid):
-    """Largest |plane − 3D| of the chain's backlash change and coupled stiffness, in % of 3D."""
-    out = {}
-    for mesh, short in (("sun_planet", "sp"), ("planet_ring", "pr")):
+    """:class:`MeshDifference` of each mesh between the plane-stress and the 3D chain."""
+    out = []
+    for mesh in ("sun_planet", "planet_ring"):
         a, b = stress.meshes[mesh], solid.meshes[mesh]
         dj_a, dj_b = np.asarray(a.backlash_change_m), np.asarray(b.backlash_change_m)
-        out[f"dj_{short}"] = 100 * float(np.max(np.abs(dj_a - dj_b)) / np.max(np.abs(dj_b)))
-        out[f"kc_{short}"] = (100 * abs(a.stiffness_coupled_n_per_m - b.stiffness_coupled_n_per_m)
-                              / abs(b.stiffness_coupled_n_per_m))
-    return out
+        out.append(MeshDifference(
+            mesh, 100 * float(np.max(np.abs(dj_a - dj_b)) / np.max(np.abs(dj_b))),
+            100 * abs(a.stiffness_coupled_n_per_m - b.stiffness_coupled_n_per_m) / abs(b.stiffness_coupled_n_per_m)))
+    return tuple(out)
 
 
 def statement_from_results(stress, strain, solid, op, t_oil_k, size_factor, layers, ring_mounting):
@@ -148,7 +158,8 @@ def add_section(rep, st: PlaneVs3D) -> None:
 
     rep.section("Plane model against 3D at the reference point")
     worst = max(st.flanks, key=lambda f: f.stress_max_pct)
-    ch = st.chain_differences
+    dj = max(m.backlash_change_pct for m in st.chain_differences)
+    kc = max(m.coupled_stiffness_pct for m in st.chain_differences)
     rep.text(f"At {rad_per_s_to_rpm(st.speed_rad_per_s):.0f} rpm, {st.torque_n_m:.0f} N·m the chain ran on the "
              f"same sector meshes (size factor {st.size_factor:g}) with plane stress (the run's model), plane "
              f"strain and 3D ({st.layers} layers over the face width, end faces convecting, ring outer wall "
@@ -162,8 +173,8 @@ def add_section(rep, st: PlaneVs3D) -> None:
                 "the verdict does not depend on plane against 3D.")
              + " Only D1 compares FE displacements; the other conclusions (T1–T3, B1–B3, K1–K2, N1–N5) use "
              "the FE temperatures and analytic deformation, so they depend on plane against 3D only through the "
-             f"temperatures: the 3D chain changes Δj by at most {max(ch['dj_sp'], ch['dj_pr']):.2f} % and the "
-             f"coupled stiffness by at most {max(ch['kc_sp'], ch['kc_pr']):.3f} % here.")
+             f"temperatures: the 3D chain changes Δj by at most {dj:.2f} % and the "
+             f"coupled stiffness by at most {kc:.3f} % here.")
     rep.table(["flank", ("plane stress", "µm"), ("plane strain", "µm"), ("3D width mean", "µm"),
                ("3D mid-plane", "µm"), ("plane stress max", "%"), ("plane stress RMS", "%"),
                ("plane strain max", "%"), ("plane strain RMS", "%")],

@@ -94,14 +94,16 @@ def test_stated_chain_differences_are_those_of_the_two_chains(stated):
     |plane stress − 3D| of each mesh's Δj(s), in % of the largest 3D |Δj|, and |Δk_c|/k_c(3D) in %;
     the text states the larger mesh of each to 2 and 3 decimals."""
     (stress, _, solid), st, text = stated
-    expect = {}
-    for mesh, short in (("sun_planet", "sp"), ("planet_ring", "pr")):
-        a, b = stress.meshes[mesh], solid.meshes[mesh]
+    assert [m.mesh for m in st.chain_differences] == ["sun_planet", "planet_ring"]
+    dj, kc = [], []
+    for stated_mesh in st.chain_differences:
+        a, b = stress.meshes[stated_mesh.mesh], solid.meshes[stated_mesh.mesh]
         dj_a, dj_b = np.asarray(a.backlash_change_m), np.asarray(b.backlash_change_m)
-        expect[f"dj_{short}"] = 100 * np.max(np.abs(dj_a - dj_b)) / np.max(np.abs(dj_b))
-        expect[f"kc_{short}"] = 100 * abs(a.stiffness_coupled_n_per_m / b.stiffness_coupled_n_per_m - 1)
-    assert st.chain_differences == pytest.approx(expect, rel=1e-9, abs=0)
-    dj, kc = max(expect["dj_sp"], expect["dj_pr"]), max(expect["kc_sp"], expect["kc_pr"])
+        dj.append(100 * np.max(np.abs(dj_a - dj_b)) / np.max(np.abs(dj_b)))
+        kc.append(100 * abs(a.stiffness_coupled_n_per_m / b.stiffness_coupled_n_per_m - 1))
+        assert stated_mesh.backlash_change_pct == pytest.approx(dj[-1], rel=1e-9, abs=0)
+        assert stated_mesh.coupled_stiffness_pct == pytest.approx(kc[-1], rel=1e-9, abs=0)
+    dj, kc = max(dj), max(kc)
     assert f"changes Δj by at most {dj:.2f} % and the coupled stiffness by at most {kc:.3f} %" in html.unescape(text)
 
 
