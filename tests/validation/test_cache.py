@@ -1,15 +1,18 @@
 """validation/cache.py: keys, hit/miss, corrupt entries, atomic writes, no pickle."""
+import hashlib
 import json
 import logging
+import enum
 import os
 from dataclasses import dataclass
+from pathlib import PurePosixPath
 
 import numpy as np
 import pytest
 
 from planetherm.errors import InputError
 from planetherm.validation import cache as cache_mod
-from planetherm.validation.cache import Cache, canonical_json, input_key
+from planetherm.validation.cache import Cache, canonical, canonical_json, input_key
 
 
 @dataclass(frozen=True)
@@ -55,6 +58,26 @@ def test_key_is_canonical_and_type_tagged():
     assert input_key("s", 0.0) != input_key("s", -0.0)
     assert input_key("s", (1, 2)) == input_key("s", [1, 2])
     json.loads(canonical_json({"nan": float("nan")}))  # valid JSON even with NaN
+
+
+def test_key_tags_paths_enums_complex_and_bytes():
+    """Each of these inputs keys by its type and its exact value: a path is not its string, the
+    enum member is named (not only its value), complex parts are repr-exact, bytes are hashed."""
+    class Mount(enum.Enum):
+        CLAMPED = 1
+        RADIAL = 2
+
+    class Other(enum.Enum):
+        CLAMPED = 1
+
+    assert canonical(PurePosixPath("cases/a.toml")) == {"__path__": "cases/a.toml"}
+    assert canonical(Mount.RADIAL) == {"__enum__": f"{Mount.__qualname__}.RADIAL", "value": 2}
+    assert canonical(1 + 0.1j) == {"__complex__": ["1.0", "0.1"]}
+    assert canonical(b"abc") == {"__bytes__": hashlib.sha256(b"abc").hexdigest()}
+    assert canonical(bytearray(b"abc")) == canonical(b"abc")
+    assert input_key("s", PurePosixPath("a")) != input_key("s", "a")
+    assert input_key("s", Mount.CLAMPED) != input_key("s", Other.CLAMPED)
+    assert input_key("s", complex(1.0, 2.0)) != input_key("s", complex(1.0, 2.0 + 4e-16))
 
 
 def test_key_refuses_unknown_objects():
@@ -123,9 +146,19 @@ def test_bad_results_and_stage_names(tmp_path):
 
 # ---------- corruption ----------
 
+def _resigned(meta):
+    """The metadata with a checksum that matches its body: SHA-256 of the compact, key-sorted JSON
+    of every field but ``checksum``, as a forger who knows the format would write it."""
+    body = {k: v for k, v in meta.items() if k != "checksum"}
+    text = json.dumps(body, sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return {**body, "checksum": hashlib.sha256(text.encode("utf-8")).hexdigest()}
+
+
 @pytest.mark.parametrize("damage", ["truncate_npz", "flip_npz_byte", "delete_npz", "garble_json",
                                     "wrong_shape_in_json", "json_list", "json_null", "json_number",
-                                    "edited_scalar", "edited_scalar_type", "swapped_npz", "non_utf8_json"])
+                                    "edited_scalar", "edited_scalar_type", "swapped_npz", "non_utf8_json",
+                                    "resigned_shape", "resigned_dtype", "resigned_array_names",
+                                    "copied_from_other_key", "older_format"])
 def test_corrupt_entry_is_detected_and_recomputed(tmp_path, caplog, damage):
     c = Cache(tmp_path)
     f = Counter(result())
@@ -153,6 +186,28 @@ def test_corrupt_entry_is_detected_and_recomputed(tmp_path, caplog, damage):
         npz.write_bytes(c.paths("stage", c.key("stage", other))[0].read_bytes())
     elif damage == "non_utf8_json":
         meta.write_bytes(b"\xff\xfe" + meta.read_bytes())
+    elif damage.startswith("resigned_") or damage == "older_format":
+        # consistent but wrong: the metadata re-signed after the edit, so only the content checks
+        # behind the checksum can refuse it
+        m = json.loads(meta.read_text())
+        if damage == "resigned_shape":
+            m["arrays"]["T"]["shape"] = [8]
+        elif damage == "resigned_dtype":
+            m["arrays"]["T"]["dtype"] = "<f4"
+        elif damage == "resigned_array_names":
+            with np.load(npz, allow_pickle=False) as z:
+                arrays = {("T_renamed" if k == "T" else k): z[k] for k in z.files}
+            np.savez(npz, **arrays)
+            m["npz_sha256"], m["npz_size"] = hashlib.sha256(npz.read_bytes()).hexdigest(), npz.stat().st_size
+        else:
+            m["format"] = m["format"] - 1
+        meta.write_text(json.dumps(_resigned(m)))
+    elif damage == "copied_from_other_key":  # another entry's two files, each sound, under this key
+        other = {"op": Op(3.0, 4.0)}
+        c.get_or_compute("stage", other, lambda: {**result(), "T": np.zeros(7)})
+        o_npz, o_meta = c.paths("stage", c.key("stage", other))
+        npz.write_bytes(o_npz.read_bytes())
+        meta.write_bytes(o_meta.read_bytes())
     else:
         m = json.loads(meta.read_text())
         m["arrays"]["T"]["shape"] = [8]
@@ -161,6 +216,12 @@ def test_corrupt_entry_is_detected_and_recomputed(tmp_path, caplog, damage):
         again = c.get_or_compute("stage", inputs, f)
     assert f.calls == 2 and c.corrupt == 1
     assert "corrupt" in caplog.text
+    reason = {"resigned_shape": "array 'T' dtype/shape differ from the metadata",
+              "resigned_dtype": "array 'T' dtype/shape differ from the metadata",
+              "resigned_array_names": "array names differ from the metadata",
+              "copied_from_other_key": "metadata does not match the entry",
+              "older_format": "metadata does not match the entry"}.get(damage)
+    assert reason is None or reason in caplog.text      # refused by its own check, not the checksum
     np.testing.assert_array_equal(again["T"], result()["T"])
     assert again["max_k"] == 360.0
     # the recomputed entry is sound and hits next time
