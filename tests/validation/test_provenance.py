@@ -86,3 +86,49 @@ def test_collect_and_write(tmp_path):
         collect(case_path=tmp_path / "missing.toml")
     with pytest.raises(ValueError):
         collect(extra={"x": float("nan")})
+
+
+class _Dist:
+    def __init__(self, direct_url):
+        self.direct_url = direct_url
+
+    def read_text(self, name):
+        return self.direct_url if name == "direct_url.json" else None
+
+
+@pytest.mark.parametrize("direct_url, git, expect", [
+    # PEP 610 VCS install, no source tree: the commit pip recorded
+    ('{"url": "https://example.org/planetherm.git", "vcs_info": {"vcs": "git", "commit_id": "0123abc"}}',
+     None, ("0123abc", "https://example.org/planetherm.git")),
+    # a source tree wins over what pip recorded
+    ('{"url": "https://example.org/planetherm.git", "vcs_info": {"vcs": "git", "commit_id": "0123abc"}}',
+     "fedcba9+dirty", ("fedcba9+dirty", "https://example.org/planetherm.git")),
+    # a local (editable) install: a URL, no commit
+    ('{"url": "file:///src/planetherm", "dir_info": {"editable": true}}', None,
+     (None, "file:///src/planetherm")),
+    ("not json", None, (None, None)),       # a damaged record is ignored, not an error
+    (None, "fedcba9", ("fedcba9", None)),   # no record at all
+])
+def test_planetherm_source_reads_pips_direct_url_record(monkeypatch, direct_url, git, expect):
+    from planetherm.validation import provenance
+
+    monkeypatch.setattr(provenance, "git_commit", lambda: git)
+    monkeypatch.setattr(provenance.metadata, "distribution", lambda name: _Dist(direct_url))
+    src = provenance.planetherm_source()
+    assert (src["planetherm_git"], src["planetherm_installed_from"]) == expect
+
+
+def test_to_toml_writes_paths_enums_and_numpy_as_plain_values():
+    import enum
+    from pathlib import PurePosixPath
+
+    import numpy as np
+
+    class Mount(enum.Enum):
+        CLAMPED = "clamped"
+
+    back = tomllib.loads(to_toml({"case": PurePosixPath("cases/a.toml"), "mount": Mount.CLAMPED,
+                                  "n": np.int64(3), "x_m": np.array([0.5, 0.25])}))
+    assert back == {"case": "cases/a.toml", "mount": "clamped", "n": 3, "x_m": [0.5, 0.25]}
+    with pytest.raises(InputError, match="case"):
+        to_toml(3.0)      # not a table
