@@ -27,6 +27,25 @@ def test_flank_flux_energy_check(case, materials, friction):
     assert q_sun(q_sun.radius_min_m * 0.99) == 0.0 and q_sun.flux_w_per_m2.max() > 0
 
 
+def test_mean_friction_power_when_point_d_rounds_below_one_pitch(case, materials):
+    """The energy check on a set whose pitch point D lies, in floating point, just short of one
+    base pitch after A: at m = 1.75 mm (else the reference set) (s_D − s_A)/p_b of the sun–planet
+    mesh is 1 − 2⁻⁵² and so phase 0.9999999999999998, not 0; the mean power must still integrate the
+    whole cycle from phase 0."""
+    from dataclasses import replace
+
+    from planetherm.geometry import mesh_geometry
+
+    gs = replace(case.gearset, module_m=1.75e-3)
+    g = mesh_geometry(gs, "sun_planet")
+    assert ((g.s_d_m - g.s_a_m) / g.base_pitch_m) % 1.0 == 1 - 2 ** -52
+    op = case.operating_point
+    args = (gs, materials, case.lubricant, op.sun_speed_rad_per_s, op.sun_torque_n_m)
+    heat_in = sum(f.heat_rate_w() for f in flank_heat_fluxes(*args, n_per_segment=1000).values())
+    p = sum(mean_friction_power_w(gs, mesh, *args[1:]) for mesh in ("sun_planet", "planet_ring"))
+    assert heat_in == pytest.approx(0.95 * gs.n_planets * p, rel=1e-6, abs=0)
+
+
 def test_blok_partition():
     # equal effusivities and speeds share half-half; β1 = B1√u1/(B1√u1 + B2√u2)
     assert blok_partition(3.0, 3.0, 1e4, 1e4)[()] == pytest.approx(0.5)
