@@ -157,3 +157,32 @@ def test_stated_3d_values_are_those_of_the_whole_gear_3d_model(stated, case):
     d1 = claims.check_d1(np.abs(r[order] - r[order][0]), ring.analytic_normal_displacement_m[order],
                          ring.fe_normal_displacement_m[order])
     assert d1.verdict == st.d1_3d.verdict
+
+
+def test_section_states_hand_made_values_in_their_units(tmp_path):
+    """The section on a statement made by hand: each displacement column in µm (m × 10⁶), the
+    temperatures in K, the times and node counts, and the text's maxima and rpm, all at four
+    significant digits. Each displacement sits 1e-10 above a rounding boundary (1.2345 µm shows
+    as 1.235), so a conversion factor off by 1e-7 or more changes a digit."""
+    from types import SimpleNamespace
+
+    from planetherm.validation.plane_vs_3d import FlankError, GearTemperature, MeshDifference, PlaneVs3D
+
+    flank = FlankError("ring", "drive_flank", "ring", 1.2345000001e-6, 2.4565000001e-6, 3.6785000001e-6,
+                       4.8905000001e-6, 1.5, 0.5, 2.5, 1.25)
+    other = FlankError("sun", "drive_flank", "sun drive", 0.0, 0.0, 0.0, 0.0, 0.25, 0.1, 0.2, 0.1)
+    st = PlaneVs3D(157.07963267948966, 200.0, 1.0, 8, "clamped", (flank, other),
+                   (GearTemperature("ring", 40.0, 50.0),),
+                   SimpleNamespace(verdict="holds", evidence="plane"), SimpleNamespace(verdict="fails", evidence="3d"),
+                   {"ring": 2.5}, {"ring": 1234},
+                   (MeshDifference("sun_planet", 0.5, 0.0123), MeshDifference("planet_ring", 1.25, 0.002)))
+    rep = Report("t", "t")
+    add_section(rep, st)
+    text = html.unescape(rep.write(tmp_path / "r.html").read_text())
+    assert _row(text, "ring") == ["1.235", "2.457", "3.679", "4.891", "1.5", "0.5", "2.5", "1.25"]
+    # 40 K against 50 K: (40 − 50)/50 = −20 %
+    assert _row(text, "ring", table="Bulk temperature") == ["40", "50", "-20", "2.5", "1234"]
+    # 157.0796 rad/s · 60/(2π) = 1500 rpm; the worst plane-stress flank is the ring's (1.5 %)
+    assert "At 1500 rpm, 200 N·m" in text and "off by at most 1.50 % (ring)" in text
+    assert "changes Δj by at most 1.25 % and the coupled stiffness by at most 0.012 % here" in text
+    assert "the verdict depends on plane against 3D." in text
