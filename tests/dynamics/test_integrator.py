@@ -140,7 +140,11 @@ def test_dop853_matches_scipy_dop853_step_for_step():
 @pytest.mark.parametrize("method", ["rk45", "dop853"])
 def test_accepted_steps_are_counted_as_scipys_stepper_takes_them(method):
     """naccepted is the number of steps scipy's own stepper (RK45 or DOP853, stepped by hand)
-    takes over the same span: same tableau and controller, so the same steps."""
+    takes over the same span: same tableau and controller, so the same steps; and so the same
+    rejected steps and evaluations. scipy's stepper counts 2 evaluations to start (f(t0) and the
+    initial-step probe) and n_stages per attempted step (n_stages − 1 stages and f at the new
+    point; 6 for RK45, 12 for DOP853), so its rejections are (nfev − 2)/n_stages − steps
+    (measured 4 for RK45 and 48 for DOP853 here)."""
     from scipy.integrate import DOP853, RK45
 
     def fun(t, y):
@@ -155,6 +159,9 @@ def test_accepted_steps_are_counted_as_scipys_stepper_takes_them(method):
         steps += 1
     sol = integrate(lorenz, [1.0, 1.0, 1.0], (0.0, 10.0), LORENZ_P, rtol=1e-10, atol=1e-12, method=method)
     assert sol.naccepted == steps
+    n_stages = {"rk45": 6, "dop853": 12}[method]
+    assert sol.nfev == stepper.nfev
+    assert sol.nrejected == (stepper.nfev - 2) // n_stages - steps > 0
 
 
 def test_dop853_exact_stops_match_scipy_dop853():
