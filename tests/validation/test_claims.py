@@ -185,6 +185,12 @@ def test_n2():
     ok = cl.check_n2({"omega": (OMEGA, orig, therm)})
     assert ok.verdict == HOLDS and ok.numbers["omega_no_impact_to_single_sided_at"] == [5000.0, 6000.0]
     assert cl.check_n2({"omega": (OMEGA, orig, orig)}).verdict == DOES_NOT_HOLD
+    # the evidence lists the first five such Ω, then "..." if there are more
+    five = cl.check_n2({"omega": (OMEGA, ["no impact"] * 12, ["single-sided"] * 5 + ["no impact"] * 7)})
+    assert "omega at 1000, 2000, 3000, 4000, 5000." in five.evidence
+    six = cl.check_n2({"omega": (OMEGA, ["no impact"] * 12, ["single-sided"] * 6 + ["no impact"] * 6)})
+    assert "omega at 1000, 2000, 3000, 4000, 5000 ..." in six.evidence and "6000" not in six.evidence
+    assert six.numbers["omega_no_impact_to_single_sided_at"] == [1000.0, 2000.0, 3000.0, 4000.0, 5000.0, 6000.0]
     always = ["double-sided"] * 12
     assert cl.check_n2({"omega": (OMEGA, always, always)}).verdict == INCONCLUSIVE
 
