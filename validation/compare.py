@@ -35,7 +35,7 @@ from planetherm.validation.thermal_chain import LOADED_FLANKS, ChainSettings, th
 from planetherm.validation.thermal_sweep import CHAIN_VERSION, _inputs, build_meshes, thermal_point
 
 __all__ = ["deformation_rows", "deformation_panels", "run_compare", "FLANK_TITLES", "sector_rows",
-           "model_rows", "model_temperature_rows", "d1_results", "plane_vs_3d", "MODEL_HEADERS"]
+           "model_rows", "model_temperature_rows", "temperature_rows", "d1_results", "plane_vs_3d", "MODEL_HEADERS"]
 
 FLANK_TITLES = {("sun", "drive_flank"): "sun (planet side)",
                 ("planet", "drive_flank"): "planet, sun-side flank",
@@ -184,6 +184,13 @@ def model_rows(stress, strain, solid) -> list[list]:
     return rows
 
 
+def temperature_rows(res) -> list[list]:
+    """One row per gear of a :class:`ChainResult`: pitch-circle, largest and loaded-flank mean
+    temperature (°C)."""
+    return [[g, gr.pitch_temperature_k - 273.15, gr.max_temperature_k - 273.15,
+             gr.flank_mean_temperature_k - 273.15] for g, gr in res.gears.items()]
+
+
 def model_temperature_rows(plane, solid, t_oil_k: float) -> list[list]:
     """Temperatures (°C) of the plane (2.5D) and 3D heat models and their difference as a share
     of the 3D rise above the oil inlet ``t_oil_k``: on the loaded flanks and the pitch circle
@@ -272,9 +279,7 @@ def run_compare(case, outdir: Path, size_factor: float = 1.0, cache_dir=None, fu
                  f"rotated sector mesh. Largest relative difference: {max(r[3] for r in rows):.2e}.")
         rep.table(["figure (SI)", "sector", "whole gear", "relative difference"], rows, fmt="{:.6g}")
     rep.section("Temperatures")
-    rep.table(["gear", ("pitch circle", "°C"), ("max", "°C"), ("flank mean", "°C")],
-              [[g, gr.pitch_temperature_k - 273.15, gr.max_temperature_k - 273.15, gr.flank_mean_temperature_k - 273.15]
-               for g, gr in res.gears.items()])
+    rep.table(["gear", ("pitch circle", "°C"), ("max", "°C"), ("flank mean", "°C")], temperature_rows(res))
     if with_3d:
         sf3 = max(size_factor, 2.0) if size_factor_3d is None else size_factor_3d
         stress, strain, solid = model_results(case, op, sf3, layers, ring_mounting, cache)

@@ -143,6 +143,21 @@ def test_line_fit_of_exact_constant_data_has_unit_r2():
     assert fit_linear([1.0, 2.0, 3.0], [5.0, 5.0, 5.0 + 1e-6]).r2 < 1.0
 
 
+def test_temperature_rows_in_celsius_by_hand():
+    """compare.temperature_rows: kelvin − 273.15, in the table's column order (pitch circle, max,
+    flank mean), also below 0 °C and above 273.15 °C (where T mod 273.15 would differ)."""
+    from types import SimpleNamespace
+
+    gears = {"sun": SimpleNamespace(pitch_temperature_k=250.0, max_temperature_k=600.0,
+                                    flank_mean_temperature_k=373.15),
+             "ring": SimpleNamespace(pitch_temperature_k=273.15, max_temperature_k=300.0,
+                                     flank_mean_temperature_k=293.15)}
+    rows = compare.temperature_rows(SimpleNamespace(gears=gears))
+    assert [r[0] for r in rows] == ["sun", "ring"]
+    assert rows[0][1:] == pytest.approx([-23.15, 326.85, 100.0], rel=1e-12)
+    assert rows[1][1:] == pytest.approx([0.0, 26.85, 20.0], rel=1e-12, abs=0)
+
+
 def test_deformation_rows_by_hand():
     """compare.deformation_rows on a hand-made result (samples listed root to tip; the ring's
     root is its largest radius): FE and analytic largest magnitude, max
