@@ -263,6 +263,39 @@ def test_tooth_compliance_radius_range_and_rigid_ring_rim(case):
 
 
 @pytest.mark.parametrize("gear", ["sun", "ring"])
+def test_plane_strain_tooth_is_stiffer_by_one_minus_nu_squared(case, gear):
+    """Plane strain replaces E by E/(1 − ν²) in the bending, axial and fillet terms (the
+    docstring; the standard plane-strain substitution), while the shear term keeps G = E/2(1 + ν):
+    those three compliances scale by exactly 1 − ν² = 0.91, the shear one not at all."""
+    from planetherm.analytic.tooth_compliance import tooth_compliance, tooth_model
+
+    t = tooth_model(case.gearset, gear)
+    r = np.array([0.024, 0.026]) if gear == "sun" else np.array([0.095, 0.0965])
+    stress = tooth_compliance(t, r, 207e9, 0.3, 0.03, plane="stress")
+    strain = tooth_compliance(t, r, 207e9, 0.3, 0.03, plane="strain")
+    for part in ("bending", "axial", "fillet"):
+        assert getattr(strain, part) == pytest.approx(0.91 * getattr(stress, part), rel=1e-12, abs=0), part
+    np.testing.assert_array_equal(strain.shear, stress.shear)
+
+
+def test_ring_fillet_foundation_is_sainsots_mirrored_to_the_rim(case):
+    """Ring: Sainsot's fillet term with h_f = r_outer/r_f and u_f measured outward from the root
+    circle, u_f = r_f − (x_k + h_k tan α₁), where (x_k, h_k) = r_k (cos θ_k, sin θ_k) is the contact
+    point in the tooth's axes (the docstring's mirror of the external gear's x_k − h_k tan α₁ − r_f)."""
+    from planetherm.analytic.tooth_compliance import fillet_foundation_compliance, tooth_compliance, tooth_model
+
+    ring = tooth_model(case.gearset, "ring")
+    r = np.array([0.0945, 0.095, 0.096, 0.097])     # tip 94 mm to root 98.5 mm
+    c = tooth_compliance(ring, r, 207e9, 0.3, 0.03)
+    a1, th = ring.load_angle(r), ring.half_angle(r)
+    u_f = ring.root_radius_m - (r * np.cos(th) + r * np.sin(th) * np.tan(a1))
+    assert np.all(u_f > 0)                          # outward of the contact point: into the rim
+    expect = fillet_foundation_compliance(a1, u_f, 2 * ring.root_radius_m * ring.theta_root,
+                                          ring.body_radius_m / ring.root_radius_m, ring.theta_root, 207e9, 0.03)
+    assert c.fillet == pytest.approx(expect, rel=1e-12, abs=0)
+
+
+@pytest.mark.parametrize("gear", ["sun", "ring"])
 def test_tooth_compliance_keeps_the_shape_of_its_radii(case, gear):
     """The radii may come as a scalar or an array of any shape (the docstring's "array_like"):
     each compliance has the radii's shape, and a radius gives the same four compliances alone,
