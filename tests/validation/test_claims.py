@@ -201,11 +201,24 @@ def test_n3():
     ok = cl.check_n3(OMEGA, orig, therm, omega_high=7000.0)
     assert ok.verdict == HOLDS
     assert ok.numbers["qp_to_periodic_at"] == [8000.0, 10000.0]
+    # P4 → P2 at 7000, P8 → P4 at 9000, P4 → P2 at 11000 rad/s: three lower periods
+    assert ok.numbers["period_reduced_at"] == [7000.0, 9000.0, 11000.0]
+    assert "(2 QP -> periodic, 3 lower period)" in ok.evidence
     assert ok.numbers["high_band"]["simpler"] == 5
     # the same changes at low frequency instead: does not hold
     flipped_o, flipped_t = orig[::-1], therm[::-1]
     assert cl.check_n3(OMEGA, flipped_o, flipped_t, omega_high=7000.0).verdict == DOES_NOT_HOLD
     assert cl.check_n3(OMEGA, orig, therm, omega_high=1e6).verdict == INCONCLUSIVE  # empty band
+
+
+def test_t3_counts_a_rise_only_above_round_off_of_the_data():
+    """A straight line in torque rises only if b·(max T − min T) > 1e-9·max |θ| (RISE_RTOL): at
+    350 K the bar is 3.5e-7 K, so a rise of 1e-8 K over the range is round-off-sized and T3 does
+    not hold, while one of 1e-5 K does."""
+    torque = np.array([100.0, 200.0, 300.0])
+    for rise_k, verdict in ((1e-8, DOES_NOT_HOLD), (1e-5, HOLDS)):
+        theta = 350.0 + rise_k * (torque - 100.0) / 200.0
+        assert cl.check_t3(torque, {"sun": theta}, r2_min=0.9).verdict == verdict, rise_k
 
 
 def test_n4():
