@@ -141,6 +141,11 @@ def test_line_fit_of_exact_constant_data_has_unit_r2():
         fit = fit_linear([1.0, 2.0, 3.0], [y, y, y])
         assert fit.slope == pytest.approx(0.0, abs=1e-12 * max(1.0, abs(y))) and fit.r2 == 1.0, y
     assert fit_linear([1.0, 2.0, 3.0], [5.0, 5.0, 5.0 + 1e-6]).r2 < 1.0
+    # data in SI metres, whose total sum of squares is far below 1: y = (0, 1, 2.1) µm gives
+    # b = 1.05 µm per unit, SS_tot = 6.62/3 µm², SS_res = 1/600 µm², R² = 1 − 1/1324 by hand
+    small = fit_linear([1.0, 2.0, 3.0], [0.0, 1.0e-6, 2.1e-6])
+    assert small.slope == pytest.approx(1.05e-6, rel=1e-9, abs=0)
+    assert small.r2 == pytest.approx(1 - 1 / 1324, rel=1e-9, abs=0)
 
 
 def test_temperature_rows_in_celsius_by_hand():
