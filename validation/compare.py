@@ -35,7 +35,8 @@ from planetherm.validation.thermal_chain import LOADED_FLANKS, ChainSettings, th
 from planetherm.validation.thermal_sweep import CHAIN_VERSION, _inputs, build_meshes, thermal_point
 
 __all__ = ["deformation_rows", "deformation_panels", "run_compare", "FLANK_TITLES", "sector_rows",
-           "model_rows", "model_temperature_rows", "temperature_rows", "d1_results", "plane_vs_3d", "MODEL_HEADERS"]
+           "model_rows", "model_temperature_rows", "temperature_rows", "d1_results", "plane_vs_3d",
+           "MODEL_HEADERS"]
 
 FLANK_TITLES = {("sun", "drive_flank"): "sun (planet side)",
                 ("planet", "drive_flank"): "planet, sun-side flank",

@@ -26,8 +26,8 @@ import numpy as np
 
 from planetherm.validation.compare import MODEL_TITLES, _flanks, d1_results, largest_magnitude, model_results
 
-__all__ = ["FlankError", "GearTemperature", "MeshDifference", "PlaneVs3D", "plane_vs_3d_statement", "add_section",
-           "reference_operating_point", "statement_from_results", "SIZE_FACTOR", "LAYERS"]
+__all__ = ["FlankError", "GearTemperature", "MeshDifference", "PlaneVs3D", "plane_vs_3d_statement",
+           "add_section", "reference_operating_point", "statement_from_results", "SIZE_FACTOR", "LAYERS"]
 
 #: resolution of the statement's three models (module notes)
 SIZE_FACTOR = 1.0
