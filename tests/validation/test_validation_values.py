@@ -133,6 +133,17 @@ def test_the_readings_run_on_the_omegas_the_thermal_points_cover():
     np.testing.assert_array_equal(_within(omegas, lo, hi), omegas[2:7])
 
 
+def test_nearest_sweep_point_is_the_closest_in_x():
+    """dynamics_stage._nearest: the point whose x is closest to the asked one (|x_i − x| least),
+    on either side, and the first of two at equal distance."""
+    from types import SimpleNamespace
+
+    from planetherm.validation.dynamics_stage import _nearest
+
+    sweep = SimpleNamespace(x=np.array([100.0, 200.0, 300.0]), points=["a", "b", "c"])
+    assert [_nearest(sweep, x) for x in (210.0, 190.0, 99.0, 1e4, 250.0)] == ["b", "b", "a", "c", "b"]
+
+
 def test_line_fit_of_exact_constant_data_has_unit_r2():
     from planetherm.validation.trends import fit_linear
 
