@@ -161,7 +161,9 @@ def test_accepted_steps_are_counted_as_scipys_stepper_takes_them(method):
     assert sol.naccepted == steps
     n_stages = {"rk45": 6, "dop853": 12}[method]
     assert sol.nfev == stepper.nfev
-    assert sol.nrejected == (stepper.nfev - 2) // n_stages - steps > 0
+    assert (stepper.nfev - 2) % n_stages == 0
+    rejected = (stepper.nfev - 2) // n_stages - steps
+    assert rejected > 0 and sol.nrejected == rejected
 
 
 def test_dop853_exact_stops_match_scipy_dop853():

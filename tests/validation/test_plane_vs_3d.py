@@ -95,15 +95,15 @@ def test_stated_chain_differences_are_those_of_the_two_chains(stated):
     the text states the larger mesh of each to 2 and 3 decimals."""
     (stress, _, solid), st, text = stated
     assert [m.mesh for m in st.chain_differences] == ["sun_planet", "planet_ring"]
-    dj, kc = [], []
+    dj_pct, kc_pct = [], []
     for stated_mesh in st.chain_differences:
         a, b = stress.meshes[stated_mesh.mesh], solid.meshes[stated_mesh.mesh]
         dj_a, dj_b = np.asarray(a.backlash_change_m), np.asarray(b.backlash_change_m)
-        dj.append(100 * np.max(np.abs(dj_a - dj_b)) / np.max(np.abs(dj_b)))
-        kc.append(100 * abs(a.stiffness_coupled_n_per_m / b.stiffness_coupled_n_per_m - 1))
-        assert stated_mesh.backlash_change_pct == pytest.approx(dj[-1], rel=1e-9, abs=0)
-        assert stated_mesh.coupled_stiffness_pct == pytest.approx(kc[-1], rel=1e-9, abs=0)
-    dj, kc = max(dj), max(kc)
+        dj_pct.append(100 * np.max(np.abs(dj_a - dj_b)) / np.max(np.abs(dj_b)))
+        kc_pct.append(100 * abs(a.stiffness_coupled_n_per_m / b.stiffness_coupled_n_per_m - 1))
+        assert stated_mesh.backlash_change_pct == pytest.approx(dj_pct[-1], rel=1e-9, abs=0)
+        assert stated_mesh.coupled_stiffness_pct == pytest.approx(kc_pct[-1], rel=1e-9, abs=0)
+    dj, kc = max(dj_pct), max(kc_pct)
     assert f"changes Δj by at most {dj:.2f} % and the coupled stiffness by at most {kc:.3f} %" in html.unescape(text)
 
 
@@ -162,8 +162,8 @@ def test_stated_3d_values_are_those_of_the_whole_gear_3d_model(stated, case):
 def test_section_states_hand_made_values_in_their_units(tmp_path):
     """The section on a statement made by hand: each displacement column in µm (m × 10⁶), the
     temperatures in K, the times and node counts, and the text's maxima and rpm, all at four
-    significant digits. Each displacement sits 1e-10 above a rounding boundary (1.2345 µm shows
-    as 1.235), so a conversion factor off by 1e-7 or more changes a digit."""
+    significant digits. Each displacement sits 1e-10 above a rounding boundary (1.2345000001 µm
+    shows as 1.235), so a conversion factor off by 1e-7 or more changes a digit."""
     from types import SimpleNamespace
 
     from planetherm.validation.plane_vs_3d import FlankError, GearTemperature, MeshDifference, PlaneVs3D

@@ -170,7 +170,7 @@ def test_temperature_rows_in_celsius_by_hand():
                                      flank_mean_temperature_k=293.15)}
     rows = compare.temperature_rows(SimpleNamespace(gears=gears))
     assert [r[0] for r in rows] == ["sun", "ring"]
-    assert rows[0][1:] == pytest.approx([-23.15, 326.85, 100.0], rel=1e-12)
+    assert rows[0][1:] == pytest.approx([-23.15, 326.85, 100.0], rel=1e-12, abs=0)
     assert rows[1][1:] == pytest.approx([0.0, 26.85, 20.0], rel=1e-12, abs=0)
 
 
