@@ -314,6 +314,12 @@ def _switch_to_doubled(prob: _Problem, sp: SpecialPoint, bounds, eps_rel=1e-2):
     return None, None
 
 
+def _split(y_half, y) -> float:
+    """Split max|P^{k/2}(y) − y| of a doubled orbit, relative to max|y| above 1 and absolute below
+    (as a mixed rtol/atol), so that a small-amplitude orbit is not read as split by its round-off."""
+    return float(np.max(np.abs(y_half - y))) / max(1.0, float(np.max(np.abs(y))))
+
+
 def _run(prob: _Problem, first: _Point, bounds, parameter, doublings_left, switch_doubling,
          progress=None, doubled=False):
     s = prob.s
@@ -352,7 +358,7 @@ def _run(prob: _Problem, first: _Point, bounds, parameter, doublings_left, switc
             y = pt.X[:-1]
             y_half, nf = _flow(system, y, 0.0, prob.k // 2 * system.period, s.rtol, s.atol)
             prob.nfev += nf
-            split.append(float(np.max(np.abs(y_half - y))) / max(1.0, float(np.max(np.abs(y)))))
+            split.append(_split(y_half, y))
             if split[-1] < 1e-7 or (len(split) >= 3 and split[-2] < min(split[-3], split[-1])
                                     and split[-2] < 0.05 * max(split)):
                 reason = "rejoined the period-k/2 branch"

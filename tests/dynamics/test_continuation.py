@@ -126,6 +126,19 @@ def test_neimark_sacker_detected_where_damping_changes_sign():
         abs(np.angle(ns[0].critical)) - (2 * np.pi - np.mod(T, 2 * np.pi))) < 1e-6
 
 
+def test_doubled_branch_split_is_absolute_for_small_states_and_relative_for_large():
+    """The split max|P^{k/2}(y) − y| / max(1, max|y|) that ends a doubled branch at 1e-7 (as a
+    mixed rtol/atol). Hand values: states of 1e-3 with a difference of 1e-9 give 1e-9 (absolute,
+    below the rejoin threshold; read relative it would be 5e-7, above it); states of 20 with a
+    difference of 1e-6 give 1e-6 / 20 = 5e-8."""
+    from planetherm.dynamics.continuation import _split
+
+    y = np.array([1e-3, -2e-3])
+    assert _split(y + np.array([1e-9, 0.0]), y) == pytest.approx(1e-9, rel=1e-6)
+    y = np.array([10.0, -20.0])
+    assert _split(y + np.array([0.0, 1e-6]), y) == pytest.approx(5e-8, rel=1e-9)
+
+
 def test_start_outside_range_is_rejected():
     with pytest.raises(InputError, match="start"):
         continue_orbits(DuffingFactory(), 2.0, [0.0, 0.0], stop=(0.5, 1.5))

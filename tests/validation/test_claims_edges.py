@@ -66,6 +66,15 @@ def test_k2_with_a_series_on_one_sweep_only_is_judged_on_it():
     assert r.numbers["speed_SP_change_rel"] == pytest.approx((1.0 - 4.0) / 4.0, rel=1e-15)
 
 
+def test_k2_relative_change_is_refused_only_for_a_zero_first_value():
+    """change_rel = (k_last − k_first)/k_first: undefined (None) when the first value of the sorted
+    sweep is 0, and still given when a later one is 0 (a falling series 4, 0, 0, 0 → −1 by hand)."""
+    r = cl.check_k2(RPM, {"SP": [4.0, 0.0, 0.0, 0.0]}, TORQUE, {"SP": [0.0, 1.0, 2.0]})
+    assert r.verdict == cl.HOLDS
+    assert r.numbers["speed_SP_change_rel"] == -1.0
+    assert r.numbers["torque_SP_change_rel"] is None
+
+
 def test_n2_without_sweeps_is_inconclusive():
     _inconclusive(cl.check_n2({}), "N2", "sweeps", "at least one sweep")
 
