@@ -218,10 +218,17 @@ def run_thermal_points(case, settings: ChainSettings, cache: Cache, ops, workers
 
 def run_thermal_sweep(case, settings: ChainSettings, cache: Cache, speeds_rad_per_s=None, torques_n_m=None,
                       workers: int | None = None, scheduler=None):
-    """Both operating conditions; returns (speed sweep, torque sweep) (see :func:`run_thermal_points`)."""
+    """Both operating conditions; returns (speed sweep, torque sweep) (see :func:`run_thermal_points`).
+
+    Explicit ``speeds_rad_per_s`` / ``torques_n_m`` must be strictly increasing, as the case's sweeps
+    are: the dynamics interpolate the sweeps' tables in x, which needs sorted x.
+    """
     sw = case.sweeps
-    speeds = sw.speed_rad_per_s if speeds_rad_per_s is None else tuple(speeds_rad_per_s)
-    torques = sw.torque_n_m if torques_n_m is None else tuple(torques_n_m)
+    speeds = sw.speed_rad_per_s if speeds_rad_per_s is None else tuple(map(float, speeds_rad_per_s))
+    torques = sw.torque_n_m if torques_n_m is None else tuple(map(float, torques_n_m))
+    for name, vals in (("speeds_rad_per_s", speeds), ("torques_n_m", torques)):
+        if not vals or any(b <= a for a, b in zip(vals, vals[1:])):
+            raise InputError(name, list(vals), "one or more strictly increasing values")
     ops = [OperatingPoint(w, sw.speed_torque_n_m) for w in speeds]
     ops += [OperatingPoint(sw.torque_speed_rad_per_s, t) for t in torques]
     res = run_thermal_points(case, settings, cache, ops, workers=workers, scheduler=scheduler)

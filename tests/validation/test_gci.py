@@ -166,7 +166,18 @@ def test_celik_table_rows():
     g = grid_convergence(h2d((18000, 8000, 4500)), (6.063, 5.972, 5.863))
     headers, rows = celik_table({"reattachment length (-)": g})
     assert len(rows) == 1 and len(rows[0]) == len(headers)
-    assert rows[0][headers.index("GCI_fine^21 (%)")] == pytest.approx(2.175, abs=1e-3)
+    row = dict(zip(headers, rows[0]))
+    assert row["GCI_fine^21 (%)"] == pytest.approx(2.175, abs=1e-3)
+    # every other cell against Celik et al. (2008) Table 1, column 1 (printed values and
+    # tolerances of test_celik_2008_table_1; asymptotic ratio of test_celik_first_column_unrounded)
+    assert row["quantity"] == "reattachment length (-)"
+    assert [row["phi1"], row["phi2"], row["phi3"]] == [6.063, 5.972, 5.863]
+    assert row["r21"] == pytest.approx(1.5, abs=5e-4) and row["r32"] == pytest.approx(1.333, abs=5e-4)
+    assert row["convergence"] == "monotonic" and row["p"] == pytest.approx(1.53, abs=5e-3)
+    assert row["phi_ext^21"] == pytest.approx(6.1685, abs=6e-5)
+    assert row["e_a^21 (%)"] == pytest.approx(1.5, abs=0.05)
+    assert row["e_ext^21 (%)"] == pytest.approx(1.7, abs=0.06)
+    assert row["asymptotic ratio"] == pytest.approx(1.015, abs=1e-3)
 
 
 def test_ratio_above_celiks_minimum_is_not_noted():
