@@ -204,7 +204,10 @@ def test_n3():
     # P4 → P2 at 7000, P8 → P4 at 9000, P4 → P2 at 11000 rad/s: three lower periods
     assert ok.numbers["period_reduced_at"] == [7000.0, 9000.0, 11000.0]
     assert "(2 QP -> periodic, 3 lower period)" in ok.evidence
-    assert ok.numbers["high_band"]["simpler"] == 5
+    # the bands split at 7000 rad/s (Ω < 7000 low, Ω ≥ 7000 high), six points each; by hand:
+    # low 1000–6000 unchanged; high 7000–11000 all simpler, 12000 QP = QP
+    assert ok.numbers["low_band"] == dict(n=6, changed=0, simpler=0, richer=0, fraction_changed=0.0)
+    assert ok.numbers["high_band"] == dict(n=6, changed=5, simpler=5, richer=0, fraction_changed=5 / 6)
     # the same changes at low frequency instead: does not hold
     flipped_o, flipped_t = orig[::-1], therm[::-1]
     assert cl.check_n3(OMEGA, flipped_o, flipped_t, omega_high=7000.0).verdict == DOES_NOT_HOLD
