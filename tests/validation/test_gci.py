@@ -216,3 +216,15 @@ def test_the_zero_test_of_a_difference_is_relative_to_the_largest_value():
     # ε21 = 1e-10 (relative 1e-7), ε32 = 1e-9: both real, differences shrink on refinement
     real = grid_convergence([1, 2, 4], [1.0e-3, 1.0e-3 + 1e-10, 1.0e-3 + 1.1e-9])
     assert real.convergence == "monotonic"
+
+
+def test_a_study_read_back_from_its_json_record_keeps_its_convergence_kind():
+    """GridConvergence(**json.loads(json.dumps(g.to_dict()))): the record's strings are new objects
+    (not the module's constants), so the kind must be compared by value. Celik et al. (2008)
+    Table 1 column 1 is monotonic; column 3 is oscillatory."""
+    from planetherm.validation.gci import GridConvergence
+
+    for phi, monotonic in (((6.063, 5.972, 5.863), True), ((6.0042, 5.9624, 6.0909), False)):
+        cells = (18000, 8000, 4500) if monotonic else (18000, 4500, 980)
+        g = GridConvergence(**json.loads(json.dumps(grid_convergence(h2d(cells), phi).to_dict())))
+        assert g.monotonic is monotonic and g.flagged is not monotonic
