@@ -62,6 +62,18 @@ def test_load_share_iso_shape():
     np.testing.assert_allclose(load_share([0.5, 1.5, 2.5], 0, 1, 2, 3, "simple"), [0.5, 1, 0.5])
 
 
+def test_load_share_does_not_depend_on_the_origin_of_s():
+    """Only distances along the line of action matter: the ISO/TR 13989-1 shape with s measured
+    from the pitch point (A = −0.9, B = −0.3, D = 0.1, E = 0.7; p_b = 1, ε_α = 1.6) equals the
+    shape with s measured from A. By hand at s = −0.6 (mid A–B): 1/3 + 0.5/3 = 1/2; s = 0.4 (mid
+    D–E): 2/3 − 0.5/3 = 1/2; s = 0.55: 2/3 − (0.45/0.6)/3 = 5/12."""
+    a, b, d, e = -0.9, -0.3, 0.1, 0.7
+    s = np.array([-0.6, 0.0, 0.4, 0.55])
+    want = [0.5, 1.0, 0.5, 5 / 12]
+    np.testing.assert_allclose(load_share(s, a, b, d, e), want, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(load_share(s + 5.0, a + 5.0, b + 5.0, d + 5.0, e + 5.0), want, rtol=1e-12, atol=0)
+
+
 def test_load_share_is_zero_outside_a_to_e():
     # the docstring's "outside A–E the share is 0", on both sides, for the line of action of a
     # real mesh (A at 1.7 mm, E at 12.4 mm; the pair is out of contact 1 µm beyond either end),
