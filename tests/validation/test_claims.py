@@ -212,6 +212,10 @@ def test_n3():
     flipped_o, flipped_t = orig[::-1], therm[::-1]
     assert cl.check_n3(OMEGA, flipped_o, flipped_t, omega_high=7000.0).verdict == DOES_NOT_HOLD
     assert cl.check_n3(OMEGA, orig, therm, omega_high=1e6).verdict == INCONCLUSIVE  # empty band
+    # one simplification at high Ω and no complication is enough (at least one, more than the
+    # complications; 0 changes below): P2 → P1 at 12000 rad/s only
+    one = cl.check_n3(OMEGA, ["P2"] * 12, ["P2"] * 11 + ["P1"], omega_high=7000.0)
+    assert one.verdict == HOLDS and one.numbers["period_reduced_at"] == [12000.0]
 
 
 def test_t3_counts_a_rise_only_above_round_off_of_the_data():

@@ -97,6 +97,20 @@ def test_thermal_factories_never_clamp(limit):
                 fac.parameters(outside)
 
 
+def test_thermal_factory_accepts_its_ends_to_round_off_only(limit):
+    """Values at the ends of the thermal data are accepted to a relative 1e-9 (the Ω of an end
+    speed recomputed through ω_n differs in the last bits), values a relative 1e-8 beyond are not.
+    A torque sweep over 100–360 N·m: 100(1 − 5e-10) and 360(1 + 5e-10) N·m are inside."""
+    case, mats, dt, base, sweep = limit
+    tsweep = ThermalSweep("torque", np.array([100.0, 360.0]), sweep.points)
+    fac = ThermalSweepFactory(base, "torque", tuple(tsweep.x), thermal_tables(tsweep), "backlash")
+    assert fac.operating_value(100.0 * (1 - 5e-10)) == 100.0 * (1 - 5e-10)
+    assert fac.operating_value(360.0 * (1 + 5e-10)) == 360.0 * (1 + 5e-10)
+    for outside in (100.0 * (1 - 1e-8), 360.0 * (1 + 1e-8)):
+        with pytest.raises(InputError, match="never held beyond"):
+            fac.operating_value(outside)
+
+
 def test_thermal_factory_cannot_change_after_its_cache_key_is_taken(limit):
     # the dynamics stage keys a sweep's checkpoints by repr(factory) before the sweep runs; a
     # factory that could be changed afterwards would file its points under another system's key
