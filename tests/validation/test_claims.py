@@ -168,6 +168,8 @@ def test_n1():
     ok = cl.check_n1(OMEGA, labels, lle, lle_threshold=0.01)
     assert ok.verdict == HOLDS and ok.numbers["chaotic_labels_with_positive_lle"] == "4/4"
     assert ok.numbers["regimes"][0] == ["P1", 1000.0, 2000.0]
+    # kinds P P P QP QP C C P QP C C P: changes at 3→4, 5→6, 7→8, 8→9, 9→10, 11→12 (by hand)
+    assert ok.numbers["kind_transitions"] == 6 and "chaotic with 6 transitions" in ok.evidence
     no_chaos = cl.check_n1(OMEGA, ["P1"] * 6 + ["QP"] * 6, -np.ones(12))
     assert no_chaos.verdict == DOES_NOT_HOLD and "no chaotic" in no_chaos.evidence
     starts_chaotic = cl.check_n1(OMEGA, ["C"] + labels[1:], lle)
