@@ -166,7 +166,8 @@ def mid_plane(fields: dict) -> dict:
     """Fields of :func:`load_fields` on a plane: unchanged for a plane model; for the 3D model the
     node layer nearest mid face width (z = b/2 exactly with an even number of layers; the
     extruded mesh holds its nodes layer by layer, :func:`planetherm.geometry.mesh3d.extrude`),
-    with the triangles of that layer (the tetrahedra's faces in it) and its nodes' values."""
+    with the triangles of that layer (the tetrahedra's faces in it, counter-clockwise seen from +z)
+    and its nodes' values."""
     out = {}
     for g, (points, cells, data) in fields.items():
         if cells.shape[1] == 3:
@@ -178,6 +179,11 @@ def mid_plane(fields: dict) -> dict:
         on = z == zk
         faces = np.vstack([cells[:, [0, 1, 2]], cells[:, [0, 1, 3]], cells[:, [0, 2, 3]], cells[:, [1, 2, 3]]])
         tri = np.unique(np.sort(faces[np.all(on[faces], axis=1)], axis=1), axis=0)
+        # counter-clockwise in the xy plane, as the plane model's triangles: the sort above (which
+        # finds each face once) loses the winding that viewers use for normals
+        a, b, c = (points[tri[:, k], :2] for k in range(3))
+        cw = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]) < 0
+        tri[cw] = tri[cw][:, [0, 2, 1]]
         index = np.full(len(z), -1, dtype=np.int64)
         index[on] = np.arange(int(on.sum()))
         out[g] = (points[on], index[tri], {k: v[on] for k, v in data.items()})

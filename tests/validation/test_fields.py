@@ -63,7 +63,8 @@ def test_sector_copies_turn_vectors_and_the_stress_tensor():
 def test_mid_plane_of_an_extruded_mesh_is_the_plane_mesh():
     """mid_plane of a field on tetrahedra (the 3D model's extruded mesh, 4 layers: z = 0, b/4,
     b/2, 3b/4, b) is the node layer z = b/2 with the triangles of the plane mesh it was extruded
-    from: as many triangles, all of positive area, together the square's (0.04 m)², and that
+    from: as many triangles, all counter-clockwise (positive signed area), together the square's
+    (0.04 m)², and that
     layer's nodal values."""
     from planetherm.fem.simple_meshes import unit_square_mesh
     from planetherm.geometry.mesh3d import extrude
@@ -76,7 +77,8 @@ def test_mid_plane_of_an_extruded_mesh_is_the_plane_mesh():
     assert np.allclose(p2[:, 2], 0.01)
     assert len(tri) == plane.t.shape[1]
     x, y = p2[tri, 0], p2[tri, 1]
-    area = 0.5 * np.abs((x[:, 1] - x[:, 0]) * (y[:, 2] - y[:, 0]) - (x[:, 2] - x[:, 0]) * (y[:, 1] - y[:, 0]))
+    # signed areas: every triangle counter-clockwise seen from +z, as the plane mesh's
+    area = 0.5 * ((x[:, 1] - x[:, 0]) * (y[:, 2] - y[:, 0]) - (x[:, 2] - x[:, 0]) * (y[:, 1] - y[:, 0]))
     assert np.sum(area) == pytest.approx(0.04 ** 2, rel=1e-12) and np.all(area > 0)
     np.testing.assert_allclose(d2["temperature_K"], 310.0, rtol=1e-12)
 

@@ -232,7 +232,8 @@ def test_mid_plane_picks_the_layer_nearest_half_width_and_every_triangle_in_it()
     4 mm is 1 mm away). Six nodes per layer, node j of layer L at index 6 L + j; the mid layer's
     nodes 12..17 become 0..5. Four tetrahedra each have a face in that layer, the off-layer node at
     local position 3, 2, 1, 0 in turn; a fifth touches the layer along an edge only, a sixth lies
-    in layer 0. The triangles come out with sorted nodes, rows sorted."""
+    in layer 0. The triangles come out once each, rows sorted, counter-clockwise seen from +z:
+    (1, 2, 3) and (3, 4, 5) run clockwise in xy (signed area −0.5e-4 m² by hand) and are turned."""
     z_layers = [0.0, 0.004, 0.0055, 0.006, 0.010]
     xy = [(0.0, 0.0), (0.01, 0.0), (0.0, 0.01), (0.01, 0.01), (0.0, 0.02), (0.01, 0.02)]
     pts = np.array([[x, y, z] for z in z_layers for x, y in xy])
@@ -246,7 +247,7 @@ def test_mid_plane_picks_the_layer_nearest_half_width_and_every_triangle_in_it()
     disp = np.column_stack([np.arange(30.0), 2 * np.arange(30.0), 3 * np.arange(30.0)]) * 1e-6
     p2, tri, d2 = mid_plane({"sun": (pts, tets, {"temperature_K": temps, "displacement_m": disp})})["sun"]
     np.testing.assert_array_equal(p2, [[x, y, 0.0055] for x, y in xy])
-    np.testing.assert_array_equal(tri, [[0, 1, 2], [1, 2, 3], [2, 3, 4], [3, 4, 5]])
+    np.testing.assert_array_equal(tri, [[0, 1, 2], [1, 3, 2], [2, 3, 4], [3, 5, 4]])
     np.testing.assert_array_equal(d2["temperature_K"], 300.0 + np.arange(12.0, 18.0))
     np.testing.assert_array_equal(d2["displacement_m"], disp[12:18])
 
