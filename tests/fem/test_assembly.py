@@ -50,6 +50,11 @@ def test_fast_path_only_for_affine_p1(mesh):
     assert not assembly.supports(Basis(mesh, ElementVector(ElementTriP2())))
     curved = annulus_mesh(0.05, 0.11, 3, curved=True)
     assert not assembly.supports(Basis(curved, ElementTriP1()))
+    # the vector kernel is the 2-component one of a triangle mesh: a 1- or 3-component P1 field
+    # on triangles is not a displacement it can assemble
+    assert assembly.supports(Basis(mesh, ElementVector(ElementTriP1())))
+    for dim in (1, 3):
+        assert not assembly.supports(Basis(mesh, ElementVector(ElementTriP1(), dim)))
 
 
 @pytest.mark.parametrize("elem", [ElementTriP1(), ElementTriP2()])
