@@ -40,3 +40,20 @@ def test_points_far_outside_are_refused(block):
     mesh, loc = block
     with pytest.raises(ValueError, match="farther than"):
         loc.locate(np.array([[0.04 + 10 * loc._h], [0.02], [0.01]]), outside="nearest")
+
+
+def test_default_distance_limit_is_two_median_edge_lengths():
+    """One tetrahedron with legs a = 10 mm along the axes (its edge node 0 → node 1 is a, so the
+    median edge length is a and the default limit 2a = 20 mm). A point beyond node 0 along
+    −(1, 1, 1) has reference coordinates −s/a (1, 1, 1): the clipped barycentric point is node 0,
+    at s√3 from it. s√3 = 1.5a is taken (nearest element), s√3 = 2.5a is refused (by hand)."""
+    from skfem import MeshTet1
+
+    a = 0.01
+    mesh = MeshTet1(np.array([[0.0, a, 0.0, 0.0], [0.0, 0.0, a, 0.0], [0.0, 0.0, 0.0, a]]), np.array([[0], [1], [2], [3]]))
+    loc = TetLocator(mesh)
+    near = -(1.5 * a / np.sqrt(3)) * np.ones((3, 1))
+    cells, X = loc.locate(near, outside="nearest")
+    assert cells.tolist() == [0] and np.allclose(X, 0.0, atol=1e-15)  # node 0
+    with pytest.raises(ValueError, match="farther than 0.02 m"):
+        loc.locate(-(2.5 * a / np.sqrt(3)) * np.ones((3, 1)), outside="nearest")
