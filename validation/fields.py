@@ -180,7 +180,7 @@ def mid_plane(fields: dict) -> dict:
         faces = np.vstack([cells[:, [0, 1, 2]], cells[:, [0, 1, 3]], cells[:, [0, 2, 3]], cells[:, [1, 2, 3]]])
         tri = np.unique(np.sort(faces[np.all(on[faces], axis=1)], axis=1), axis=0)
         # counter-clockwise in the xy plane, as the plane model's triangles: the sort above (which
-        # finds each face once) loses the winding that viewers use for normals
+        # finds each face once) loses the winding (signed areas, normals)
         a, b, c = (points[tri[:, k], :2] for k in range(3))
         cw = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]) < 0
         tri[cw] = tri[cw][:, [0, 2, 1]]
