@@ -204,6 +204,27 @@ def test_first_evaluation_is_at_t0_when_a_switch_is_near(method):
 
 
 @ode_function
+def staircase_field(t, y, p, d):
+    """y' = 1 before t = 1/2, 2 until t = 1, 3 after: jumps at the two switching instants."""
+    d[0] = 1.0 if t < 0.5 else (2.0 if t < 1.0 else 3.0)
+
+
+@pytest.mark.parametrize("method", ["rk45", "dop853"])
+def test_steps_end_on_every_listed_switching_instant(method):
+    """With the jumps of y' listed as switching instants, every step lies inside one smooth piece,
+    where a Runge–Kutta step integrates a constant exactly: y(2) = 0.5·1 + 0.5·2 + 1·3 = 4.5 to
+    round-off, with no rejected step (a step across a jump has an O(1) error estimate and is
+    rejected). The first switch strictly after t is the next one, not a past one: 0.7 after 0.5."""
+    from planetherm.dynamics.integrator import _next_switch
+
+    sol = integrate(staircase_field, [0.0], (0.0, 2.0), None, t_eval=np.array([2.0]), rtol=1e-6,
+                    atol=1e-9, switch_times=[0.5, 1.0], method=method)
+    assert sol.success and sol.nrejected == 0
+    assert sol.y[0, 0] == pytest.approx(4.5, rel=1e-14, abs=0)
+    assert _next_switch(0.5, 0.0, np.empty(0), np.array([0.2, 0.5, 0.7, 1.0])) == 0.7
+
+
+@ode_function
 def undefined_after_half(t, y, p, d):
     """y' = 1 for t ≤ 1/2 and NaN after: a vector field that stops existing at t = 1/2."""
     d[0] = 1.0 if t <= 0.5 else np.nan
