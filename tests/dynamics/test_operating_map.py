@@ -105,3 +105,11 @@ def test_map_command_and_grid_parsing(tmp_path, capsys):
         with pytest.raises(InputError, match="--speeds"):
             parse_grid(bad, "--speeds")
     assert main(["map", "--speeds", "1000:20000", "-o", str(out)]) == 2
+
+
+def test_map_speeds_in_rpm_by_hand():
+    """OperatingMap.speeds_rpm = ω·30/π: 100π/3 rad/s is 1000 rpm, 500π rad/s 15000 rpm."""
+    m = OperatingMap(speeds_rad_per_s=np.array([100 * math.pi / 3, 500 * math.pi]), torques_n_m=np.array([100.0]),
+                     motion=np.zeros((1, 2), int), period=np.ones((1, 2), int), lle_per_period=np.zeros((1, 2)),
+                     impact_code=np.zeros((1, 2, 2), int))
+    np.testing.assert_allclose(m.speeds_rpm, [1000.0, 15000.0], rtol=1e-14, atol=0)
