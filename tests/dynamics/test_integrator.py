@@ -276,3 +276,11 @@ def test_the_step_budget_stops_with_the_max_steps_status(method):
     assert short.y_final[0] == pytest.approx(0.1, abs=1e-15)
     full = integrate(unit_rate, [0.0], (0.0, 1.0), None, max_steps=100, **kw)
     assert full.status == 0 and full.naccepted == 100 and full.y_final[0] == pytest.approx(1.0, abs=1e-13)
+
+
+def test_without_output_instants_only_the_final_state_is_returned():
+    """t_eval None: no output rows (t (0,), y (0, n)), only y_final — also for a span that does
+    not start at 0. y' = √(t + 1/4) from y(1) = 0: y(2) = (2/3)(2.25^{3/2} − 1.25^{3/2}) by hand."""
+    sol = integrate(root_growth, [0.0], (1.0, 2.0), None, rtol=1e-10, atol=1e-12)
+    assert sol.success and sol.t.shape == (0,) and sol.y.shape == (0, 1)
+    assert sol.y_final[0] == pytest.approx(2.0 / 3.0 * (2.25 ** 1.5 - 1.25 ** 1.5), rel=1e-8)
