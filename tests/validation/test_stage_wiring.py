@@ -28,6 +28,8 @@ from planetherm.validation.chain_result import ChainResult, MeshResult
 from planetherm.validation.thermal_chain import ChainSettings
 from planetherm.validation.validity import ModelWarnings, probe_case
 
+from test_dynamics_stage import filled
+
 # a case whose two conditions share no value: the speed sweep's torque (150 N·m) is no torque of
 # the torque sweep and the torque sweep's speed (250 rad/s) no speed of the speed sweep, and
 # speed ≠ torque everywhere, so a swapped or misplaced value changes an operating point
@@ -300,6 +302,8 @@ def test_reference_sensitivity_rows_are_the_hand_differences(case):
         assert row[:2] == [inp, end]
         assert len(row) == 2 + 9
         assert row[2:] == pytest.approx([k * d for k in range(1, 10)], rel=1e-9, abs=1e-9), (inp, end)
+
+
 # --- 4. _torque_base --------------------------------------------------------------------------
 
 @dataclasses.dataclass(frozen=True)
@@ -329,18 +333,12 @@ def test_torque_base_is_the_lowest_torque_point_at_the_given_omega_with_the_base
     assert tb == _Params("from at 100", omega=0.7, reference_stiffness_n_per_m=4.2e8, reference_length_m=3.5e-5)
 
 
-def _nan_filled(cls, **given):
-    rest = {f.name: np.nan for f in dataclasses.fields(cls) if f.name not in given
-            and f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING}
-    return cls(**rest, **given)
-
-
 def _cold_point(k_sp, k_pr, b_sp, b_pr):
     """A chain result with only the cold quantities original_parameters reads (one harmonic each)."""
-    meshes = {m: _nan_filled(MeshResult, mesh=m, stiffness_cold_n_per_m=k, stiffness_cold_cos_n_per_m=np.array([0.1 * k]),
+    meshes = {m: filled(MeshResult, mesh=m, stiffness_cold_n_per_m=k, stiffness_cold_cos_n_per_m=np.array([0.1 * k]),
                              stiffness_cold_sin_n_per_m=np.array([0.0]), half_backlash_cold_m=b)
               for m, k, b in (("sun_planet", k_sp, b_sp), ("planet_ring", k_pr, b_pr))}
-    return _nan_filled(ChainResult, meshes=meshes)
+    return filled(ChainResult, meshes=meshes)
 
 
 def test_torque_base_with_the_real_parameters_takes_the_lowest_torque_cold_point(case):
