@@ -97,7 +97,7 @@ class GridConvergence:
     triplet_orders : tuple of (float or None)
         Observed order of every consecutive triplet, finest first (a cross-check with > 3 grids).
     notes : tuple of str
-        Warnings that do not stop the computation (ratio below 1.3, oscillation, ...).
+        Warnings that do not stop the computation (ratio not above 1.3, oscillation, ...).
     message : str
         One-line summary, stating the flag when the convergence is not monotonic.
     """
@@ -282,7 +282,7 @@ def grid_convergence(h: Sequence[float], phi: Sequence[float], *,
     safety_factor : float
         F_s; 1.25 for three grids (Roache 1998). Use 3 to mimic a two-grid estimate.
     min_ratio : float
-        A ratio below this adds a note (Celik et al. recommend r > 1.3); it is not an error.
+        A ratio not above this adds a note (Celik et al. recommend r > 1.3); it is not an error.
     zero_tol : float
         A difference below ``zero_tol * max|phi|`` counts as zero.
 
@@ -309,8 +309,8 @@ def grid_convergence(h: Sequence[float], phi: Sequence[float], *,
 
     notes = []
     for name, r in (("r21", r21), ("r32", r32)):
-        if r < min_ratio:
-            notes.append(f"{name} = {r:.3f} is below {min_ratio:g}: differences may be "
+        if not r > min_ratio:
+            notes.append(f"{name} = {r:.3f} is not above {min_ratio:g}: differences may be "
                          "dominated by noise (Celik et al. 2008, step 2)")
     triplets = tuple(_triplet_order(hs[i:i + 3], ps[i:i + 3], zero_tol)
                      for i in range(len(hs) - 2))

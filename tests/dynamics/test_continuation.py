@@ -139,6 +139,59 @@ def test_doubled_branch_split_is_absolute_for_small_states_and_relative_for_larg
     assert _split(y + np.array([0.0, 1e-6]), y) == pytest.approx(5e-8, rel=1e-9)
 
 
+def _textbook_illinois(g, a, b, n):
+    """Illinois regula falsi (Dowell & Jarratt 1971, BIT 11:168): the false-position point
+    replaces the end whose g has its sign; when the same end is replaced twice running, the
+    value kept at the other end is halved. Returns the abscissae evaluated, in order."""
+    ga, gb, last, xs = g(a), g(b), None, []
+    for _ in range(n):
+        x = b - gb * (b - a) / (gb - ga)
+        xs.append(x)
+        gx = g(x)
+        if np.sign(gx) == np.sign(gb):
+            b, gb = x, gx
+            if last == "b":
+                ga /= 2.0
+            last = "b"
+        else:
+            a, ga = x, gx
+            if last == "a":
+                gb /= 2.0
+            last = "a"
+    return xs
+
+
+@pytest.mark.parametrize("g, root", [
+    (lambda s: s ** 3 - 0.1, 0.1 ** (1 / 3)),             # the end s = 0 is replaced twice running
+    (lambda s: 0.1 - (1 - s) ** 3, 1 - 0.1 ** (1 / 3)),   # its mirror: the end s = h is
+], ids=["convex", "mirrored"])
+def test_special_point_search_is_the_illinois_iteration(g, root):
+    """The special-point search along a step from s = 0 to h is Illinois regula falsi on the
+    test function ψ(s). A stand-in problem makes ψ(s) exactly a cubic on (0, 1) (a 1 × 1
+    monodromy μ = ψ − 1, whose period-doubling function is μ + 1) and records where the corrector
+    is called; the abscissae must be those of a textbook Illinois iteration written here. By the
+    8th point Illinois is within 5e-8 of the root; plain regula falsi, which keeps one end for
+    ever on these convex ψ, is 2.4e-2 short. Each ψ exercises one end's halving (three times)."""
+    from planetherm.dynamics.continuation import ContinuationSettings, _locate, _Point
+
+    calls = []
+
+    def point(s):
+        return _Point(X=np.array([s, 0.5]), M=np.array([[g(s) - 1.0]]), t=np.array([1.0, 0.0]))
+
+    class StandIn:
+        s, k = ContinuationSettings(refine_iterations=8), 1
+
+        def correct(self, X0, t, J):
+            calls.append(float(X0[0]))
+            return point(float(X0[0])), None
+
+    _locate(StandIn(), "period-doubling", point(0.0), point(1.0), 1.0, 0)
+    ref = _textbook_illinois(g, 0.0, 1.0, 8)
+    assert calls == pytest.approx(ref, rel=1e-12, abs=1e-15)
+    assert ref[-1] == pytest.approx(root, abs=1e-7)
+
+
 def test_start_outside_range_is_rejected():
     with pytest.raises(InputError, match="start"):
         continue_orbits(DuffingFactory(), 2.0, [0.0, 0.0], stop=(0.5, 1.5))

@@ -8,6 +8,7 @@ from can be read off it. Reference values by hand from docs/model.md §1 and §9
 """
 import dataclasses
 import math
+from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
@@ -40,7 +41,7 @@ def point():
     return _analytic_point(case, an.case_materials(case), 0.0)
 
 
-def _run(point, tmp_path, monkeypatch, thermal_omega, scheduler=None):
+def _run(point, tmp_path, monkeypatch, thermal_omega, scheduler=None, panels=False, motion=None):
     case = planetherm.load_case()
     case = dataclasses.replace(case, dynamics=dataclasses.replace(case.dynamics, thermal_omega=thermal_omega))
     speed_sweep = ThermalSweep("speed", np.array(SPEEDS), tuple(_marked(point, hb) for hb in (40e-6, 41e-6, 42e-6)))
@@ -54,13 +55,14 @@ def _run(point, tmp_path, monkeypatch, thermal_omega, scheduler=None):
     def bifurcation(factory, values, **kw):
         values = np.asarray(values, float)
         runs.append(SimpleNamespace(factory=factory, values=values, **kw))
-        return SimpleNamespace(values=values, motion=["P1"] * values.size, lle_per_period=values.copy())
+        labels = ["P1"] * values.size if motion is None else motion(values.size)
+        return SimpleNamespace(values=values, motion=labels, lle_per_period=values.copy())
 
     monkeypatch.setattr(ds, "bifurcation", bifurcation)
     monkeypatch.setattr(sweep_data, "bifurcation_dataset", lambda *a, **k: None)
     monkeypatch.setattr(sweep_data, "write_netcdf", lambda *a, **k: None)
     stage = ds.run_dynamics_stage(case, PROF, speed_sweep, torque_sweep, tmp_path, Cache(tmp_path / "cache"),
-                                  thermal_points, scheduler=scheduler, workers=1, panels=False)
+                                  thermal_points, scheduler=scheduler, workers=1, panels=panels)
     return case, stage, asked, runs
 
 
@@ -138,3 +140,50 @@ def test_extended_stage_adds_speeds_to_the_omega_limits(point, tmp_path, monkeyp
     np.testing.assert_array_equal(runs["omega_physical"].values, np.linspace(0.05, 2.0, 40))
     assert runs["omega_physical"].factory.x == tuple(allw)
     assert stage.omega_rich == 2.0  # LLE = Ω: the largest Ω of the covered range
+
+
+def test_response_panels_show_the_sun_coordinate_at_the_middle_of_each_main_regime(point, tmp_path, monkeypatch):
+    """The panels of each Ω diagram (original and every reading): one per motion label, at the
+    middle Ω of its longest run, each drawn from a steady response of that diagram's own system
+    at that Ω, showing state component 0, z = x_s − 2 x_c (docs/model.md §9; labels z, w1..w3,
+    their rates). With the thermal data extended, every Ω diagram has the case's 40 Ω; labels
+    over them: 10 × P1, 5 × P2, 20 × chaos, 5 × P1, so the panels are at Ω index 4 (P1: its run
+    of 10 beats that of 5), 12 (P2) and 24 (chaos)."""
+    import matplotlib.figure
+
+    import planetherm.dynamics.plots as dplots
+
+    responses, drawn = [], []
+
+    def steady_response(system, **kw):
+        responses.append((system, kw))
+        return SimpleNamespace(motion=SimpleNamespace(label="P1"))
+
+    class Figure(matplotlib.figure.Figure):  # records the files instead of drawing them
+        def savefig(self, path, **kw):
+            drawn[-1]["files"].append(Path(path))
+
+    def plot_response_panel(resp, **kw):
+        drawn.append(dict(kw, files=[]))
+        return Figure()
+
+    monkeypatch.setattr(ds, "steady_response", steady_response)
+    monkeypatch.setattr(dplots, "plot_response_panel", plot_response_panel)
+    def motion(n):  # the Ω diagrams' 40 points; the torque diagrams' 5 are all P1
+        return ["P1"] * 10 + ["P2"] * 5 + ["chaos"] * 20 + ["P1"] * 5 if n == 40 else ["P1"] * n
+
+    case, stage, _, runs = _run(point, tmp_path, monkeypatch, "extend", panels=True, motion=motion)
+    factory = {name: run.factory for name, run in zip(_names(), runs)}
+    omegas = np.linspace(0.05, 2.0, 40)  # case [dynamics] omega_min, omega_max; 40 points
+    expected = [(name, omegas[i]) for name in ("omega_original",) + tuple(f"omega_{r}" for r in ds.READINGS)
+                for i in (4, 12, 24)]
+    assert len(responses) == len(drawn) == len(stage.panels) == 12
+    for (name, om), (system, kw), panel, (png, title) in zip(expected, responses, drawn, stage.panels):
+        assert 2 * math.pi / system.period == pytest.approx(om, rel=1e-12)  # that diagram's system at Ω
+        assert np.array_equal(system.p, factory[name](om).p)
+        assert kw == {"n_transient": 7, "n_record": 3, "n_dense": 64}
+        assert panel["component"] == 0
+        assert panel["labels"] == ["z", "w1", "w2", "w3", "z'", "w1'", "w2'", "w3'"]
+        assert png == tmp_path / "figures" / f"panel_{name}_{om:.4f}.png"
+        assert panel["files"] == [png, png.with_suffix(".svg")]
+        assert title == f"{ds.SYSTEM_TITLES[name]}, Ω = {om:.3f}: P1" == panel["title"]

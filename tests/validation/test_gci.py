@@ -108,7 +108,17 @@ def test_small_ratio_is_noted_not_refused():
     h = [0.1, 0.12, 0.14]
     g = grid_convergence(h, [1 + x ** 2 for x in h])
     assert g.order == pytest.approx(2.0, rel=1e-8)
-    assert any("below 1.3" in n for n in g.notes)
+    assert any("not above 1.3" in n for n in g.notes)
+
+
+def test_a_ratio_of_exactly_the_minimum_is_noted():
+    """Celik et al. (2008), step 2: r "should be greater than 1.3", so r = 1.3 itself is noted.
+    h = 1, 1.3, 2.6 gives r21 = 1.3 exactly in floating point and r32 = 2; a hair above 1.3 is
+    not noted."""
+    g = grid_convergence([1.0, 1.3, 2.6], [1.0, 1.1, 1.5])
+    assert g.r21 == 1.3 and len(g.notes) == 1 and g.notes[0].startswith("r21 = 1.300 is not above 1.3")
+    g = grid_convergence([1.0, 1.3 * (1 + 1e-12), 2.6], [1.0, 1.1, 1.5])
+    assert not any("above" in n for n in g.notes), g.notes
 
 
 def test_zero_fine_value_keeps_absolute_band():
@@ -184,7 +194,7 @@ def test_ratio_above_celiks_minimum_is_not_noted():
     # Celik et al. (2008) step 2 asks for r > 1.3; r21 = r32 = 2 meets it and must not be flagged
     h = [1.0, 2.0, 4.0]
     g = grid_convergence(h, [1 + 0.01 * x ** 2 for x in h])
-    assert not any("below" in n for n in g.notes), g.notes
+    assert not any("above" in n for n in g.notes), g.notes
 
 
 # 99: near the top of the bracketing grid's documented range 1e-4 … 100
