@@ -16,6 +16,7 @@ the files are removed and the stage is recomputed.
 """
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import enum
 import hashlib
@@ -25,8 +26,9 @@ import logging
 import math
 import os
 import re
+import tempfile
 from pathlib import Path, PurePath
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Iterator, Mapping
 
 import numpy as np
 
@@ -304,6 +306,20 @@ class Cache:
         self.misses += 1
         result = compute()
         return self.store(stage, key, result, inputs if record_inputs else None)
+
+    @contextlib.contextmanager
+    def scratch(self, folder: str, key: str) -> Iterator[Path]:
+        """A folder for a stage's resumable work (checkpoints) under ``key``.
+
+        ``<root>/<folder>/<key[:24]>``, kept so that an interrupted run resumes; with the cache
+        disabled, a temporary folder removed on exit (nothing to resume from, but the work still
+        has somewhere to count its finished points)."""
+        self._check_stage(folder)
+        if self.root is not None:
+            yield self.root / folder / key[:24]
+            return
+        with tempfile.TemporaryDirectory(prefix=f"planetherm-{folder}-") as tmp:
+            yield Path(tmp)
 
     def clear(self, stage: str | None = None) -> int:
         """Remove all entries (of one stage, or all); returns the number of files removed."""

@@ -291,8 +291,8 @@ def run_dynamics_stage(case, prof, speed_sweep, torque_sweep, outdir: Path, cach
         key = cache.key("dynamics", {"factory": repr(factory), "values": values,
                                      "n_transient": prof.n_transient, "n_record": prof.n_record},
                         version=DYNAMICS_VERSION)
-        ckdir = Path(cache.root) / "dynamics" / key[:24]
-        with progress(total=len(values), desc=f"bifurcation, {name.replace('_', ' ')}", unit="point") as bar:
+        with cache.scratch("dynamics", key) as ckdir, \
+                progress(total=len(values), desc=f"bifurcation, {name.replace('_', ' ')}", unit="point") as bar:
             res = bifurcation(factory, values, parameter=parameter, executor=executor, workers=workers,
                               scheduler=scheduler, checkpoint_dir=str(ckdir), n_transient=prof.n_transient,
                               n_record=prof.n_record, progress=lambda n, total: bar.update(n - bar.n))

@@ -96,8 +96,8 @@ def run_operating_maps(case, base, speeds_rpm, torques_n_m, thermal_points, outd
         key = cache.key("operating_map", {"factory": repr(fac), "speeds": speeds, "torques": torques_n_m,
                                           "n_transient": n_transient, "n_record": n_record},
                         version=DYNAMICS_VERSION)  # a new integrator's maps are not the old ones
-        ckdir = Path(cache.root) / "maps" / key[:24]
-        with progress(total=speeds.size * len(torques_n_m), desc=f"operating map, {name}", unit="cell") as bar:
+        with cache.scratch("maps", key) as ckdir, \
+                progress(total=speeds.size * len(torques_n_m), desc=f"operating map, {name}", unit="cell") as bar:
             m = operating_map(fac, speeds, torques_n_m, executor="dask" if scheduler else "process",
                               workers=workers, scheduler=scheduler, checkpoint_dir=str(ckdir),
                               n_transient=n_transient, n_record=n_record,

@@ -23,7 +23,8 @@ __all__ = [
 ]
 
 PERIODIC, QUASI_PERIODIC, CHAOTIC, UNKNOWN = "periodic", "quasi-periodic", "chaotic", "unknown"
-_PERIOD = re.compile(r"^(?:p|period|periodic)[\s_-]*(\d+)?$|^(\d+)\s*t$")
+# a period is a whole number of forcing periods, 1 or more: "P0", "0T", "P01" name no motion
+_PERIOD = re.compile(r"^(?:p|period|periodic)[\s_-]*([1-9]\d*)?$|^([1-9]\d*)\s*t$")
 _QP = {"qp", "quasi-periodic", "quasiperiodic", "quasi periodic", "quasi_periodic"}
 _CHAOS = {"c", "ch", "chaos", "chaotic"}
 

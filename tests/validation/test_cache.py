@@ -289,3 +289,18 @@ def test_clear(tmp_path):
     c.get_or_compute("a", 1, lambda: {"x": np.ones(1)})
     c.get_or_compute("b", 1, lambda: {"x": np.ones(1)})
     assert c.clear("a") == 2 and c.clear() == 2
+
+
+def test_scratch_folder_is_kept_under_the_cache_or_temporary_without_one(tmp_path):
+    """An enabled cache names <root>/<folder>/<first 24 characters of the key> (a later run finds
+    the same folder and resumes); a disabled one lends a new temporary folder, removed on exit."""
+    key = "ab" * 32
+    with Cache(tmp_path).scratch("maps", key) as d:
+        assert d == tmp_path / "maps" / ("ab" * 12)
+    with Cache(None).scratch("maps", key) as d:
+        assert d.is_dir() and not any(d.iterdir())
+        (d / "point_0.npz").write_bytes(b"x")
+    assert not d.exists()
+    with pytest.raises(InputError, match="stage"):
+        with Cache(None).scratch("../maps", key):
+            pass

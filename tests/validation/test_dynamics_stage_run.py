@@ -41,7 +41,8 @@ def point():
     return _analytic_point(case, an.case_materials(case), 0.0)
 
 
-def _run(point, tmp_path, monkeypatch, thermal_omega, scheduler=None, panels=False, motion=None):
+def _run(point, tmp_path, monkeypatch, thermal_omega, scheduler=None, panels=False, motion=None,
+         cache_root="cache"):
     case = planetherm.load_case()
     case = dataclasses.replace(case, dynamics=dataclasses.replace(case.dynamics, thermal_omega=thermal_omega))
     speed_sweep = ThermalSweep("speed", np.array(SPEEDS), tuple(_marked(point, hb) for hb in (40e-6, 41e-6, 42e-6)))
@@ -54,14 +55,16 @@ def _run(point, tmp_path, monkeypatch, thermal_omega, scheduler=None, panels=Fal
 
     def bifurcation(factory, values, **kw):
         values = np.asarray(values, float)
-        runs.append(SimpleNamespace(factory=factory, values=values, **kw))
+        runs.append(SimpleNamespace(factory=factory, values=values, folder_there=Path(kw["checkpoint_dir"]).is_dir(),
+                                    **kw))
         labels = ["P1"] * values.size if motion is None else motion(values.size)
         return SimpleNamespace(values=values, motion=labels, lle_per_period=values.copy())
 
     monkeypatch.setattr(ds, "bifurcation", bifurcation)
     monkeypatch.setattr(sweep_data, "bifurcation_dataset", lambda *a, **k: None)
     monkeypatch.setattr(sweep_data, "write_netcdf", lambda *a, **k: None)
-    stage = ds.run_dynamics_stage(case, PROF, speed_sweep, torque_sweep, tmp_path, Cache(tmp_path / "cache"),
+    cache = Cache(tmp_path / cache_root if cache_root else None)
+    stage = ds.run_dynamics_stage(case, PROF, speed_sweep, torque_sweep, tmp_path, cache,
                                   thermal_points, scheduler=scheduler, workers=1, panels=panels)
     return case, stage, asked, runs
 
@@ -140,6 +143,15 @@ def test_extended_stage_adds_speeds_to_the_omega_limits(point, tmp_path, monkeyp
     np.testing.assert_array_equal(runs["omega_physical"].values, np.linspace(0.05, 2.0, 40))
     assert runs["omega_physical"].factory.x == tuple(allw)
     assert stage.omega_rich == 2.0  # LLE = Ω: the largest Ω of the covered range
+
+
+def test_a_disabled_cache_checkpoints_each_diagram_in_a_temporary_folder(point, tmp_path, monkeypatch):
+    """Cache(None): each of the 12 diagrams counts its finished points in a folder of its own
+    that exists while it runs and is gone afterwards; nothing is written under the run folder."""
+    _, stage, _, runs = _run(point, tmp_path, monkeypatch, "restrict", cache_root=None)
+    folders = [Path(r.checkpoint_dir) for r in runs]
+    assert len(runs) == 12 and len(set(folders)) == 12 and all(r.folder_there for r in runs)
+    assert not any(f.exists() for f in folders) and not (tmp_path / "cache").exists()
 
 
 def test_response_panels_show_the_sun_coordinate_at_the_middle_of_each_main_regime(point, tmp_path, monkeypatch):

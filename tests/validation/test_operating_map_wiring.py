@@ -165,12 +165,13 @@ class _Bar:
         self.n += k
 
 
-def _run(monkeypatch, tmp_path, base, prof, scheduler=None, workers=None):
+def _run(monkeypatch, tmp_path, base, prof, scheduler=None, workers=None, cache_root="cache"):
     rec = SimpleNamespace(maps=[], datasets=[], writes=[], plots=[], bars=[])
 
     def fake_map(fac, speeds, torques, **kw):
         m = SimpleNamespace(tag=len(rec.maps))
-        rec.maps.append(dict(factory=fac, speeds=np.array(speeds), torques=np.array(torques), kw=kw, map=m))
+        rec.maps.append(dict(factory=fac, speeds=np.array(speeds), torques=np.array(torques), kw=kw, map=m,
+                             folder_there=Path(kw["checkpoint_dir"]).is_dir()))
         kw["progress"](2, 6)  # two cells done, then five: the bar advances by 2, then 3
         kw["progress"](5, 6)
         return m
@@ -192,7 +193,8 @@ def _run(monkeypatch, tmp_path, base, prof, scheduler=None, workers=None):
     case = SimpleNamespace(sweeps=Sweeps(speed_torque_n_m=120.0, torque_speed_rad_per_s=200 * math.pi))
     chain = ChainRecorder()
     out = run_operating_maps(case, base, [2000.0, 9000.0, 15000.0], [100.0, 400.0], chain, tmp_path / "out",
-                             Cache(tmp_path / "cache"), prof, scheduler=scheduler, workers=workers)
+                             Cache(tmp_path / cache_root if cache_root else None), prof, scheduler=scheduler,
+                             workers=workers)
     return out, rec, chain
 
 
@@ -344,3 +346,14 @@ def test_operating_map_dataset_title_falls_back_to_the_name_and_complete_is_one(
     ds = operating_map_dataset(_small_map(complete=True), BASE, "original")
     assert ds.attrs["title"] == "original" and ds.attrs["system"] == "original"
     assert ds.attrs["complete"] == 1 and type(ds.attrs["complete"]) is int
+
+
+def test_a_disabled_cache_checkpoints_each_map_in_a_temporary_folder(monkeypatch, tmp_path, base):
+    """Cache(None): nothing to resume, but each map still counts its finished cells in a folder
+    of its own that exists while it runs (the progress bar reads it) and is gone afterwards."""
+    prof = RunProfile("t", size_factor=1.0, n_transient=50, n_record=30, map_transient=80, map_record=20)
+    out, rec, _ = _run(monkeypatch, tmp_path, base, prof, cache_root=None)
+    folders = [Path(r["kw"]["checkpoint_dir"]) for r in rec.maps]
+    assert len(set(folders)) == 4 and all(r["folder_there"] for r in rec.maps)
+    assert not any(f.exists() for f in folders)
+    assert not (tmp_path / "cache").exists()

@@ -12,7 +12,10 @@ def test_regime_labels():
     for lab, kind, n in [("P1", "periodic", 1), ("period-2", "periodic", 2), ("4T", "periodic", 4),
                          ("periodic", "periodic", None), ("QP", "quasi-periodic", None),
                          ("quasi-periodic", "quasi-periodic", None), ("C", "chaotic", None),
-                         ("chaos", "chaotic", None), ("transient", "unknown", None)]:
+                         ("chaos", "chaotic", None), ("transient", "unknown", None),
+                         ("P10", "periodic", 10), ("12T", "periodic", 12),
+                         # a period is 1 or more forcing periods: these name no motion
+                         ("P0", "unknown", None), ("0T", "unknown", None), ("P01", "unknown", None)]:
         assert rg.regime_kind(lab) == kind and rg.regime_period(lab) == n
     assert rg.regime_complexity("P2") < rg.regime_complexity("P4") < rg.regime_complexity("QP") \
         < rg.regime_complexity("C")
