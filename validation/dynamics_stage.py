@@ -38,6 +38,7 @@ from planetherm.case import OperatingPoint
 from planetherm.dynamics import (MeshStiffness, PlanetarySweep, bifurcation, planetary_parameters,
                                  planetary_system, steady_response, with_parameter)
 from planetherm.errors import InputError
+from planetherm.validation.reference_point import reference_index
 from planetherm.validation.thermal_sweep import ThermalSweep
 
 __all__ = ["READINGS", "READING_TITLES", "SYSTEM_TITLES", "ThermalSweepFactory", "DynamicsStage",
@@ -271,7 +272,7 @@ def run_dynamics_stage(case, prof, speed_sweep, torque_sweep, outdir: Path, cach
     from planetherm.validation.sweep_data import bifurcation_dataset, write_netcdf
 
     sw, dyn = case.sweeps, case.dynamics
-    base = original_parameters(case, _nearest(speed_sweep, sw.torque_speed_rad_per_s), sw.speed_torque_n_m)
+    base = original_parameters(case, speed_sweep.points[reference_index(case, speed_sweep)], sw.speed_torque_n_m)
     omegas = np.linspace(dyn.omega_min, dyn.omega_max, prof.omega_points)
     ext = []
     if dyn.thermal_omega == "extend":

@@ -200,9 +200,10 @@ def points_of_interest(case, speed_sweep, torque_sweep) -> dict:
     """``{name: OperatingPoint}``: the reference point and the top of each condition."""
     from planetherm.case import OperatingPoint
 
+    from planetherm.validation.reference_point import reference_operating_point
+
     sw = case.sweeps
-    i = int(np.argmin(np.abs(speed_sweep.x - sw.torque_speed_rad_per_s)))
-    return {"reference": OperatingPoint(float(speed_sweep.x[i]), sw.speed_torque_n_m),
+    return {"reference": reference_operating_point(case, speed_sweep),
             "highest speed": OperatingPoint(float(speed_sweep.x[-1]), sw.speed_torque_n_m),
             "highest torque": OperatingPoint(sw.torque_speed_rad_per_s, float(torque_sweep.x[-1]))}
 

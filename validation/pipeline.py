@@ -163,16 +163,18 @@ def _run(case, outdir, prof, scheduler, workers, case_path, t_start) -> Path:
                                           np.linspace(float(np.min(torque_sweep.x)), float(np.max(torque_sweep.x)),
                                                       prof.map_torques), thermal_points, outdir, cache, prof,
                                           scheduler=scheduler, workers=workers)
+        from planetherm.validation.reference_point import reference_operating_point
         from planetherm.validation.sensitivity import reference_point_sensitivity
 
         # differences between variants at one mesh: a coarser mesh than the run's is enough (size factor >= 2)
         sens_settings = dataclasses.replace(prof.chain_settings(), size_factor=max(prof.size_factor, 2.0))
         with stage("sensitivity at the reference point", log):
             sens = reference_point_sensitivity(case, sens_settings, cache, lambda c, ops: run_thermal_points(
-                c, sens_settings, cache, ops, workers=workers, scheduler=scheduler, desc="sensitivity (FE)"))
+                c, sens_settings, cache, ops, workers=workers, scheduler=scheduler, desc="sensitivity (FE)"),
+                op=reference_operating_point(case, speed_sweep))
         p3d = None
         if prof.plane_vs_3d and prof.model == "plane":
-            from planetherm.validation.plane_vs_3d import plane_vs_3d_statement, reference_operating_point
+            from planetherm.validation.plane_vs_3d import plane_vs_3d_statement
 
             with stage("plane against 3D, reference point", log):
                 p3d = plane_vs_3d_statement(case, reference_operating_point(case, speed_sweep), cache,

@@ -20,6 +20,7 @@ from planetherm.validation.compare import deformation_panels, deformation_rows
 from planetherm.errors import InputError
 from planetherm.validation.dynamics_stage import READING_TITLES, READINGS, SYSTEM_TITLES
 from planetherm.validation.dynamics_stage import __doc__ as DYNAMICS_DOC
+from planetherm.validation.reference_point import reference_index, reference_note
 from planetherm.validation.report_html import Report, docstring_paragraphs
 from planetherm.validation.thermal_chain import __doc__ as CHAIN_DOC
 
@@ -45,7 +46,7 @@ def _temperature_series(sweep):
 
 
 def _reference_point(speed_sweep, case):
-    i = int(np.argmin(np.abs(speed_sweep.x - case.sweeps.torque_speed_rad_per_s)))
+    i = reference_index(case, speed_sweep)
     return speed_sweep.points[i], speed_sweep.x[i]
 
 
@@ -407,6 +408,9 @@ def write_report(case, prof, speed_sweep, torque_sweep, dyn, outdir: Path, elaps
              "Reference state: " + case.thermal_state.describe(case.material.thermal_expansion_per_k) + ". Backlash, stiffness and thermal transmission "
              "error use the ring held in its housing (the FE's boundary); the study's free-ring model is used only "
              "for claim D1.")
+    note = reference_note(case, speed_sweep)
+    if note:
+        rep.text(note, note=True)
     rep.table(["quantity", "value"], [
         ["teeth z_s / z_p / z_r, planets", f"{gs.z_sun} / {gs.z_planet} / {gs.z_ring}, {gs.n_planets}"],
         ["module, face width (mm)", f"{gs.module_m * 1e3:g}, {gs.face_width_m * 1e3:g}"],

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from planetherm.validation.compare import MODEL_TITLES, _flanks, d1_results, largest_magnitude, model_results
+from planetherm.validation.reference_point import reference_operating_point
 
 __all__ = ["FlankError", "GearTemperature", "MeshDifference", "PlaneVs3D", "plane_vs_3d_statement",
            "add_section", "reference_operating_point", "statement_from_results", "SIZE_FACTOR", "LAYERS"]
@@ -134,14 +135,6 @@ def statement_from_results(stress, strain, solid, op, t_oil_k, size_factor, laye
                      tuple(flanks), temps, d1_results(stress), d1_results(solid),
                      {g: float(solid.gears[g].fe3d_seconds) for g in gears},
                      {g: int(solid.gears[g].fe3d_nodes) for g in gears}, _chain_differences(stress, solid))
-
-
-def reference_operating_point(case, speed_sweep):
-    """The report's reference point: the speed-sweep point nearest condition 2's speed."""
-    from planetherm.case import OperatingPoint
-
-    i = int(np.argmin(np.abs(speed_sweep.x - case.sweeps.torque_speed_rad_per_s)))
-    return OperatingPoint(float(speed_sweep.x[i]), case.sweeps.speed_torque_n_m)
 
 
 def plane_vs_3d_statement(case, op, cache, size_factor: float = SIZE_FACTOR, layers: int = LAYERS,

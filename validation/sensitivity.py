@@ -108,11 +108,15 @@ def _outputs(result) -> dict:
     return {name: float(fn(result)) for name, (_, fn) in OUTPUTS.items()}
 
 
-def reference_point_sensitivity(case, settings, cache, run_points) -> ReferenceSensitivity:
-    """Chain at the case's speed-sweep torque and torque-sweep speed (the study's reference point)
-    for the base case and every variant of a thermal input. ``run_points(case, ops)`` runs the chain."""
+def reference_point_sensitivity(case, settings, cache, run_points, op: OperatingPoint | None = None
+                                ) -> ReferenceSensitivity:
+    """Chain at the reference point ``op`` for the base case and every variant of a thermal input.
+    ``run_points(case, ops)`` runs the chain. ``op`` defaults to where the two conditions meet,
+    (condition 2's speed, condition 1's torque); a run passes its reference point
+    (:func:`~planetherm.validation.reference_point.reference_operating_point`), the same unless
+    condition 2's speed is not one of condition 1's."""
     sw = case.sweeps
-    op = OperatingPoint(sw.torque_speed_rad_per_s, sw.speed_torque_n_m)
+    op = OperatingPoint(sw.torque_speed_rad_per_s, sw.speed_torque_n_m) if op is None else op
     base = _outputs(run_points(case, [op])[0])
     rows = []
     for v in variants(case):
