@@ -23,6 +23,8 @@ from planetherm.validation.chain_result import ChainResult, GearResult, LoadedFl
 from planetherm.validation.pipeline_report import LOCATIONS, dynamics_claims, evaluate_claims
 from planetherm.validation.thermal_sweep import ThermalSweep
 
+from test_dynamics_stage import filled
+
 RPM = np.array([1000.0, 2000.0, 3000.0, 5000.0, 7500.0, 10000.0])
 TORQUE = np.array([100.0, 140.0, 180.0, 220.0, 260.0, 300.0])
 READINGS = ("study", "backlash", "physical")
@@ -35,13 +37,6 @@ def case():
     return planetherm.load_case()
 
 
-def _filled(cls, **given):
-    """A result dataclass with ``given`` fields and NaN in every other required one (unused here)."""
-    rest = {f.name: np.nan for f in dataclasses.fields(cls) if f.name not in given
-            and f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING}
-    return cls(**rest, **given)
-
-
 def _point(case, temp, dj_scale, k_sp, k_pr, variant):
     gs = case.gearset
     circles = {}
@@ -52,10 +47,10 @@ def _point(case, temp, dj_scale, k_sp, k_pr, variant):
     # ring flank, radii root (large) → tip; analytic and FE both rising root → tip, analytic ≥ FE
     r = np.linspace(0.094, 0.0985, 12)
     rise = (r.max() - r) / (r.max() - r.min())
-    ring_flank = _filled(LoadedFlank, gear="ring", flank="drive_flank", mesh="planet_ring", radius_m=r,
+    ring_flank = filled(LoadedFlank, gear="ring", flank="drive_flank", mesh="planet_ring", radius_m=r,
                          analytic_normal_displacement_m=1e-6 * (1 + 4 * rise),
                          fe_normal_displacement_m=(1.2 if variant == "D1" else 0.8) * 1e-6 * (1 + 4 * rise))
-    gears = {g: _filled(GearResult, gear=g, **circles[g],
+    gears = {g: filled(GearResult, gear=g, **circles[g],
                         loaded_flanks={"drive_flank": ring_flank} if g == "ring" else {}) for g in LOCATIONS}
     meshes = {}
     for mesh, sh in (("sun_planet", "sp"), ("planet_ring", "pr")):
@@ -66,10 +61,10 @@ def _point(case, temp, dj_scale, k_sp, k_pr, variant):
             shape = shape[::-1]
         size = (0.5 if sh == "pr" else 1.0) * (2.5 if (variant == "B2" and sh == "pr") else 1.0)
         k = k_sp if sh == "sp" else k_pr
-        meshes[mesh] = _filled(MeshResult, mesh=mesh, position_m=s,
+        meshes[mesh] = filled(MeshResult, mesh=mesh, position_m=s,
                                backlash_change_m=-1e-6 * dj_scale * size * shape,  # closing: Δj < 0
                                stiffness_coupled_n_per_m=k, stiffness_hot_n_per_m=k)
-    return _filled(ChainResult, gears=gears, meshes=meshes)
+    return filled(ChainResult, gears=gears, meshes=meshes)
 
 
 def _sweeps(case, variant=None):
