@@ -276,7 +276,8 @@ def check_d1(s_m, analytic_m, fe_m, monotone_tol: float = 0.005) -> ClaimResult:
     Parameters
     ----------
     s_m : array
-        Position along the meshing line, increasing from the ring's root to its tip (m).
+        Position on the flank, increasing from the ring's root to its tip (m); only its order is
+        read (the run passes the radial distance from the root circle).
     analytic_m, fe_m : array
         Normal thermal deformation (m) at those positions.
     monotone_tol : float

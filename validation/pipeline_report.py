@@ -16,7 +16,7 @@ from planetherm.geometry import mesh_geometry
 from planetherm.validation import claims as cl
 from planetherm.validation import figures
 from planetherm.validation.compare import HEADERS as DEFORMATION_HEADERS
-from planetherm.validation.compare import deformation_panels, deformation_rows
+from planetherm.validation.compare import d1_results, deformation_panels, deformation_rows
 from planetherm.errors import InputError
 from planetherm.validation.dynamics_stage import READING_TITLES, READINGS, SYSTEM_TITLES
 from planetherm.validation.dynamics_stage import __doc__ as DYNAMICS_DOC
@@ -88,12 +88,8 @@ def evaluate_claims(case, speed_sweep, torque_sweep, dyn, reading: str = "study"
     out.append(cl.check_t2(n_rpm, {k.replace(" ", "_"): v for k, v in _temperature_series(speed_sweep).items()}))
     out.append(cl.check_t3(torque, {k.replace(" ", "_"): v for k, v in _temperature_series(torque_sweep).items()}))
     ref, _ = _reference_point(speed_sweep, case)
-    ring = ref.gears["ring"].loaded_flanks["drive_flank"]
-    r = ring.radius_m
-    order = np.argsort(-r)  # ring root (large r) → tip
     # D1 as the study made it: its free-ring analytic model against the FE (outer wall held)
-    out.append(cl.check_d1(np.abs(r[order] - r[order][0]), ring.analytic_normal_displacement_m[order],
-                           ring.fe_normal_displacement_m[order]))
+    out.append(d1_results(ref))
     profiles, expected, tol = {}, {}, {}
     for mesh, short, key in (("sun_planet", "sp", "SP"), ("planet_ring", "pr", "PR")):
         g = mesh_geometry(case.gearset, mesh)
