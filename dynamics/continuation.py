@@ -320,6 +320,13 @@ def _split(y_half, y) -> float:
     return float(np.max(np.abs(y_half - y))) / max(1.0, float(np.max(np.abs(y))))
 
 
+def _known_rejoin(children, value, max_step) -> bool:
+    """Whether a doubled branch of ``children`` already rejoined its parent at the doubling at
+    ``value``: it ended by rejoining within two maximum steps of it (a bubble's second doubling)."""
+    return any(c.stop_reason.startswith("rejoined") and abs(c.values[-1] - value) < 2 * max_step
+               for c in children)
+
+
 def _run(prob: _Problem, first: _Point, bounds, parameter, doublings_left, switch_doubling,
          progress=None, doubled=False):
     s = prob.s
@@ -373,9 +380,7 @@ def _run(prob: _Problem, first: _Point, bounds, parameter, doublings_left, switc
         for sp in specials:
             if sp.kind != "period-doubling":
                 continue
-            # a doubled branch that rejoined this one at this doubling is already known
-            if any(c.stop_reason.startswith("rejoined") and abs(c.values[-1] - sp.value)
-                   < 2 * s.max_step for c in children):
+            if _known_rejoin(children, sp.value, s.max_step):
                 continue
             prob2, pt2 = _switch_to_doubled(prob, sp, bounds)
             if prob2 is not None:

@@ -139,6 +139,22 @@ def test_doubled_branch_split_is_absolute_for_small_states_and_relative_for_larg
     assert _split(y + np.array([0.0, 1e-6]), y) == pytest.approx(5e-8, rel=1e-9)
 
 
+def test_a_doubling_is_skipped_only_where_a_doubled_branch_already_rejoined():
+    """A bubble's second period doubling is where its doubled branch rejoined: no second switch
+    there. Hand cases with max_step 0.01 (so "there" is within 0.02): a branch that rejoined at
+    0.36 covers a doubling at 0.375 but not one at 0.385 or 0.5; one that left the range at 0.36
+    covers none."""
+    from types import SimpleNamespace
+
+    from planetherm.dynamics.continuation import _known_rejoin
+
+    rejoined = SimpleNamespace(stop_reason="rejoined the period-k/2 branch", values=np.array([0.3, 0.36]))
+    left = SimpleNamespace(stop_reason="left the parameter range", values=np.array([0.3, 0.36]))
+    assert _known_rejoin([rejoined], 0.375, 0.01) and _known_rejoin([left, rejoined], 0.345, 0.01)
+    assert not _known_rejoin([rejoined], 0.385, 0.01) and not _known_rejoin([rejoined], 0.5, 0.01)
+    assert not _known_rejoin([left], 0.36, 0.01) and not _known_rejoin([], 0.36, 0.01)
+
+
 def _textbook_illinois(g, a, b, n):
     """Illinois regula falsi (Dowell & Jarratt 1971, BIT 11:168): the false-position point
     replaces the end whose g has its sign; when the same end is replaced twice running, the

@@ -139,6 +139,8 @@ def test_bad_input():
         grid_convergence([1, 2, 3], [1, 2, math.nan])
     with pytest.raises(InputError, match="> 0"):
         grid_convergence([0, 1, 2], [1, 2, 3])
+    with pytest.raises(InputError, match="> 0"):  # a negative size, not only zero
+        grid_convergence([-1, 1, 2], [1, 2, 3])
     with pytest.raises(InputError, match="distinct"):
         grid_convergence([1, 1, 2], [1, 2, 3])
     with pytest.raises(InputError, match="safety_factor"):
