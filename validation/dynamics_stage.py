@@ -104,6 +104,8 @@ class ThermalSweepFactory:
     reading: str = "study"
 
     def __post_init__(self):
+        if self.parameter not in ("omega", "torque"):
+            raise InputError("parameter", self.parameter, "omega | torque")
         if self.reading not in READINGS:
             raise InputError("reading", self.reading, " | ".join(READINGS))
 

@@ -24,6 +24,16 @@ from planetherm.geometry.mesh3d import extrude
 DT = 80.0
 
 
+def test_an_unloaded_free_3d_body_stays_put_and_its_pins_carry_nothing(steel):
+    """T = T_ref and no body force: the load is zero, so u = 0 and the pins' reaction share is 0
+    by definition (not a ratio of zeros), as in the plane solution."""
+    mesh = extrude(unit_square_mesh(2, size=0.05), 0.02, 2)
+    sol = solve_thermoelastic(mesh, steel.reference_temperature_k, steel, order=1)
+    assert sol.rigid_body == "mean-motion free"
+    assert sol.pin_reaction_relative == 0.0
+    assert np.abs(sol.displacement(mesh.p[:, :5])).max() == 0.0
+
+
 @pytest.mark.parametrize("order", [1, 2])
 @pytest.mark.parametrize("shape", ["box", "annulus"])
 def test_uniform_heating_free_3d_body(steel, order, shape, tmp_path):

@@ -111,6 +111,14 @@ def test_thermal_factory_accepts_its_ends_to_round_off_only(limit):
             fac.operating_value(outside)
 
 
+def test_thermal_factory_sweeps_omega_or_torque_in_one_of_the_readings(limit):
+    case, mats, dt, base, sweep = limit
+    for parameter, reading, field in (("speed", "study", "parameter"), ("load", "study", "parameter"),
+                                      ("omega", "hot", "reading")):
+        with pytest.raises(InputError, match=field):
+            ThermalSweepFactory(base, parameter, tuple(sweep.x), thermal_tables(sweep), reading)
+
+
 def test_thermal_factory_cannot_change_after_its_cache_key_is_taken(limit):
     # the dynamics stage keys a sweep's checkpoints by repr(factory) before the sweep runs; a
     # factory that could be changed afterwards would file its points under another system's key
