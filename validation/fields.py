@@ -199,7 +199,6 @@ def _label(op) -> str:
 def points_of_interest(case, speed_sweep, torque_sweep) -> dict:
     """``{name: OperatingPoint}``: the reference point and the top of each condition."""
     from planetherm.case import OperatingPoint
-
     from planetherm.validation.reference_point import reference_operating_point
 
     sw = case.sweeps
