@@ -340,13 +340,13 @@ def _polar_axes(points, center):
 
 
 def _polar_stress(s, points, center):
+    """(rr, θθ) components of the in-plane tensor (xx, yy, xy) about ``center``."""
     er, _ = _polar_axes(points, center)
     c, sn = er
     sxx, syy, sxy = s[0], s[1], s[2]
     srr = sxx * c ** 2 + syy * sn ** 2 + 2 * sxy * c * sn
     stt = sxx * sn ** 2 + syy * c ** 2 - 2 * sxy * c * sn
-    srt = (syy - sxx) * c * sn + sxy * (c ** 2 - sn ** 2)
-    return srr, stt, srt
+    return srr, stt
 
 
 def _von_mises(s):

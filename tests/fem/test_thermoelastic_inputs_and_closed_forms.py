@@ -23,7 +23,7 @@ import pytest
 from skfem import Basis, ElementTriP2
 
 from planetherm.fem import FixedDisplacement, FixedTemperature, solve_heat, solve_thermoelastic
-from planetherm.fem.thermoelastic import lame_parameters
+from planetherm.fem.thermoelastic import PLANES, lame_parameters
 from planetherm.fem.simple_meshes import unit_square_mesh
 
 RT = 1e-9
@@ -40,12 +40,15 @@ def test_lame_parameters_by_hand():
     # E = 200 GPa, nu = 0.25, alpha = 1e-5 /K: mu = E / 2.5 = 80 GPa;
     # plane stress lam = E nu / (1 - nu^2) = 50e9 / 0.9375, beta = E alpha / 0.75;
     # plane strain lam = E nu / (1.25 * 0.5) = 80 GPa, beta = E alpha / 0.5 = 4e6 Pa/K
-    lam, mu, beta = lame_parameters(200e9, 0.25, 1e-5, "stress")
-    assert (lam, mu, beta) == pytest.approx((50e9 / 0.9375, 80e9, 2e6 / 0.75), rel=1e-15)
+    lam_s, mu, beta_s = lame_parameters(200e9, 0.25, 1e-5, "stress")
+    assert (lam_s, mu, beta_s) == pytest.approx((50e9 / 0.9375, 80e9, 2e6 / 0.75), rel=1e-15)
     lam, mu, beta = lame_parameters(200e9, 0.25, 1e-5, "strain")
     assert (lam, mu, beta) == pytest.approx((80e9, 80e9, 4e6), rel=1e-15)
     with pytest.raises(ValueError, match=r"plane = 'shell'; allowed: \('stress', 'strain'\)"):
         lame_parameters(200e9, 0.25, 1e-5, "shell")
+    # a plane read from a case file is a new string object, equal but not identical
+    read = "".join(["str", "ess"])
+    assert read is not PLANES[0] and lame_parameters(200e9, 0.25, 1e-5, read) == (lam_s, 80e9, beta_s)
 
 
 def test_uniform_p1_nodal_array_on_a_free_body(steel):
