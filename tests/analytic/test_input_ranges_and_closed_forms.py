@@ -228,6 +228,16 @@ def test_friction_coefficient_dispatches_to_the_named_model():
     assert float(iso) == pytest.approx(0.04833, rel=1e-3)
 
 
+def test_a_constant_friction_coefficient_is_accepted_from_0_to_1_inclusive():
+    """The documented range 0 <= μ <= 1 with both ends in it (μ = 1: dry steel on steel at its
+    worst); a hair outside either end is refused, naming the field."""
+    for mu in (0.0, 1.0):
+        assert float(an.friction_coefficient("constant", constant=mu)) == mu
+    for mu in (-1e-12, 1.0 + 1e-12):
+        with pytest.raises(InputError, match="constant"):
+            an.friction_coefficient("constant", constant=mu)
+
+
 # --------------------------------------------------------------------------- backlash, stiffness cycle
 def test_hot_backlash_is_nominal_plus_change():
     bc = an.BacklashChange("sun_planet", np.array([0.0, 1.0]), 60e-6, np.array([1e-6, -2e-6]),

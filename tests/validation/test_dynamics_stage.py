@@ -1,5 +1,6 @@
 """The dynamics stage's wiring: readings, Ω mapping without clamping, equal-heating limit."""
 import dataclasses
+import math
 
 import numpy as np
 import pytest
@@ -141,6 +142,17 @@ def test_extension_speeds_cover_the_omega_range(limit):
     # the added speeds step geometrically by at most 1.3 beyond each end of the case's grid
     for part in (allw[allw >= speeds.max()], allw[allw <= speeds.min()]):
         assert part.size >= 2 and np.all(part[1:] / part[:-1] <= 1.3 * (1 + 1e-12))
+
+
+def test_no_speed_is_added_above_data_whose_lowest_speed_is_the_top_of_the_omega_range(limit):
+    """An Ω range [Ω_a, Ω_b] whose top maps exactly onto the lowest computed speed needs speeds
+    below the data only: from ω_lo down to ω(Ω_a) in geometric steps of at most 1.3, none above."""
+    case, mats, dt, base, sweep = limit
+    lo = base.sun_speed_from_omega(0.5)
+    ext = extension_speeds(base, np.array([lo, 2 * lo, 3 * lo]), 0.2, 0.5)
+    w_a = base.sun_speed_from_omega(0.2)
+    n = math.ceil(math.log(lo / w_a) / math.log(1.3))  # 0.5/0.2 = 2.5: ln 2.5/ln 1.3 = 3.49 → 4 steps
+    assert n == 4 and ext == pytest.approx(sorted(lo * (w_a / lo) ** (i / n) for i in range(1, n + 1)), rel=1e-12)
 
 
 def test_backlash_shift_does_not_relabel_the_planetary_motion():
