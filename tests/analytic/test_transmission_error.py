@@ -49,6 +49,30 @@ def test_uniform_gear_1_against_cold_gear_2_te_is_the_pitch_mismatch_sawtooth(ca
 
 
 
+def test_base_pitch_mismatch_is_taken_across_the_pitch_point(case, materials):
+    """The mismatch felt by successive pairs is e(s_C + p_b/2) − e(s_C − p_b/2), the two positions
+    one base pitch apart centred on the pitch point C (as documented). With a rise that varies
+    over the sun's radius (60 K at its root circle to 20 K at its tip: a hot tooth root), e(s) is
+    not linear in s, so this pair of positions differs from any other: one base pitch from the
+    start of contact A gives another value (checked below: the test tells them apart).
+    e(s) is the thermal flank approach of analytic.coupling, checked against closed forms in
+    tests/analytic/test_coupling*.py; here only the positions are under test."""
+    mesh = "sun_planet"
+    g = mesh_geometry(case.gearset, mesh)
+    from planetherm.geometry import gear_radii
+
+    r = gear_radii(case.gearset, "sun")
+    dt_sun = lambda radius: 60.0 - 40.0 * (np.asarray(radius) - r.root_m) / (r.tip_m - r.root_m)  # noqa: E731
+    delta_t = {"sun": dt_sun, "planet": 0.0, "ring": 0.0}
+    te = an.thermal_transmission_error(case.gearset, mesh, materials, delta_t, 100.0)
+    p_b = g.base_pitch_m
+    e = an.thermal_displacement(case.gearset, mesh, materials, delta_t,
+                                np.array([g.s_c_m - 0.5 * p_b, g.s_c_m + 0.5 * p_b, g.s_a_m, g.s_a_m + p_b]))
+    assert te.base_pitch_mismatch_m == pytest.approx(e[1] - e[0], rel=1e-12)
+    # from A instead: 2 % off (measured), far beyond the 1e-12 above
+    assert abs((e[3] - e[2]) - (e[1] - e[0])) > 1e-3 * abs(e[1] - e[0])
+
+
 @pytest.mark.parametrize("mesh, hot", [("sun_planet", "sun"), ("planet_ring", "planet")])
 def test_pitch_mismatch_sawtooth_fourier_coefficients(case, materials, mesh, hot):
     """Fourier coefficients of the sawtooth above, by hand. With f = frac(ε_α) (1 < ε_α < 2), equal
