@@ -2,6 +2,7 @@
 paths the other analytic tests leave out: Walther/Vogel fits, Hertz constants, ISO 6336-1
 stiffness, Dorfman disc and flank convection, oil–air mist limits, plane-strain annulus,
 flash/contact temperature, friction dispatch, tooth compliance of the ring, geometry lookup."""
+import dataclasses
 import math
 import types
 
@@ -263,6 +264,10 @@ def test_tooth_compliance_radius_range_and_rigid_ring_rim(case):
     with pytest.raises(InputError, match="radius_m"):
         tooth_compliance(sun, [sun.base_radius_m * (1 - 1e-6)], 207e9, 0.3, 0.03)
     tooth_compliance(sun, [sun.base_radius_m], 207e9, 0.3, 0.03)  # on the base circle: accepted
+    # a large wheel too (base radius 1.5 m: a check relative to r_b, not to 1 m)
+    big = dataclasses.replace(sun, base_radius_m=1.5, root_radius_m=1.45, tip_radius_m=1.6)
+    with pytest.raises(InputError, match="radius_m"):
+        tooth_compliance(big, [1.5 * (1 - 1e-6)], 207e9, 0.3, 0.03)
     ring = tooth_model(case.gearset, "ring")
     r = np.array([0.095])  # between the ring's tip (94 mm) and root (98.5 mm) circles
     rigid = tooth_compliance(ring, r, 207e9, 0.3, 0.03, ring_foundation="none")
