@@ -141,6 +141,24 @@ def test_mesh_cycle_wave_follows_contact_ratio(case, materials):
     assert cyc.mean_n_per_m / cyc.single_n_per_m == pytest.approx(0.75 * eps + 0.25, rel=0.15)
 
 
+def test_mesh_cycle_fourier_coefficients_match_a_discrete_transform_of_the_wave(case, materials):
+    """The cycle's Fourier coefficients (Gauss–Legendre on the smooth pieces) against a plain
+    discrete transform of the same wave sampled at 20 000 phases: a_h = (2/N) Σ k_n cos 2πhφ_n,
+    b_h likewise with sin. For a wave with jumps the left-point sum errs by about the jump / N
+    per coefficient (the jump is k_double − k_single ≈ 0.7 k_single here): tolerance 2 (k_double −
+    k_single)/N, about 1e-4 of the largest coefficient."""
+    n = 20000
+    cyc = mesh_stiffness_cycle(case.gearset, "sun_planet", materials, n_phase=n, harmonics=6)
+    phi, k = cyc.phase, cyc.stiffness_n_per_m
+    h = np.arange(1, 7)[:, None]
+    a = 2.0 / n * np.sum(k * np.cos(2 * np.pi * h * phi), axis=1)
+    b = 2.0 / n * np.sum(k * np.sin(2 * np.pi * h * phi), axis=1)
+    tol = 2 * (cyc.double_n_per_m - cyc.single_n_per_m) / n
+    np.testing.assert_allclose(cyc.cosine_n_per_m, a, rtol=0, atol=tol)
+    np.testing.assert_allclose(cyc.sine_n_per_m, b, rtol=0, atol=tol)
+    assert np.max(np.abs(a)) > 1e3 * tol  # the coefficients are far above the tolerance
+
+
 def test_hot_modulus_softens_and_coupling_lowers_stiffness(case, materials):
     cold = mesh_stiffness_cycle(case.gearset, "sun_planet", materials)
     hot = mesh_stiffness_cycle(case.gearset, "sun_planet", materials,
