@@ -195,6 +195,12 @@ def test_n2():
     assert six.numbers["omega_no_impact_to_single_sided_at"] == [1000.0, 2000.0, 3000.0, 4000.0, 5000.0, 6000.0]
     always = ["double-sided"] * 12
     assert cl.check_n2({"omega": (OMEGA, always, always)}).verdict == INCONCLUSIVE
+    # the impact-free points of the original, counted by hand: 6 of orig above; none of a run
+    # that only rattles on one side or grazes (every state but "no impact" counts as an impact)
+    assert ok.numbers["omega_no_impact_points_original"] == 6
+    one_side = ["single-sided"] * 6 + ["tangential"] * 6
+    n = cl.check_n2({"omega": (OMEGA, one_side, one_side)})
+    assert n.numbers["omega_no_impact_points_original"] == 0 and n.verdict == INCONCLUSIVE
 
 
 def test_n3():
