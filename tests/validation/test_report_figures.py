@@ -35,3 +35,14 @@ def test_each_figure_reads_its_own_circle_and_quantity():
     assert "ΔT ring bore (K)" not in out and "ΔT sun outer (K)" not in out
     assert out["max |dj_sp| (m)"] == -4e-6      # the signed value of largest magnitude
     assert out["kc_pr (N/m)"] == 7.5e8
+
+
+def test_a_rise_is_the_difference_from_the_oil_even_a_discrete_undershoot():
+    """P1 elements need not keep the discrete maximum principle, so a wall can come out a few mK
+    below the oil it convects to: its rise is then negative, T − T_oil, not wrapped round."""
+    t_oil = 313.15
+    res = make_point(base=1.0, overrides={("sun", "bore_temperature_k"): t_oil - 0.004,
+                                          ("ring", "outer_temperature_k"): 2.1 * t_oil})
+    out = report_figures(res, t_oil)
+    assert out["ΔT sun bore (K)"] == pytest.approx(-0.004, abs=1e-9)
+    assert out["ΔT ring outer (K)"] == pytest.approx(1.1 * t_oil, rel=1e-12)  # any rise, however large
