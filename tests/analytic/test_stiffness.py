@@ -146,7 +146,7 @@ def test_mesh_cycle_fourier_coefficients_match_a_discrete_transform_of_the_wave(
     discrete transform of the same wave sampled at 20 000 phases: a_h = (2/N) Σ k_n cos 2πhφ_n,
     b_h likewise with sin. For a wave with jumps the left-point sum errs by about the jump / N
     per coefficient (the jump is k_double − k_single ≈ 0.7 k_single here): tolerance 2 (k_double −
-    k_single)/N, about 1e-4 of the largest coefficient."""
+    k_single)/N, about 2e-4 of the largest coefficient."""
     n = 20000
     cyc = mesh_stiffness_cycle(case.gearset, "sun_planet", materials, n_phase=n, harmonics=6)
     phi, k = cyc.phase, cyc.stiffness_n_per_m

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from planetherm import analytic as an
-from planetherm.geometry import mesh_geometry
+from planetherm.geometry import gear_radii, mesh_geometry
 
 GEARS = ("sun", "planet", "ring")
 
@@ -48,7 +48,6 @@ def test_uniform_gear_1_against_cold_gear_2_te_is_the_pitch_mismatch_sawtooth(ca
     assert 0 < te_k.peak_to_peak_m < dp
 
 
-
 def test_base_pitch_mismatch_is_taken_across_the_pitch_point(case, materials):
     """The mismatch felt by successive pairs is e(s_C + p_b/2) − e(s_C − p_b/2), the two positions
     one base pitch apart centred on the pitch point C (as documented). With a rise that varies
@@ -56,11 +55,9 @@ def test_base_pitch_mismatch_is_taken_across_the_pitch_point(case, materials):
     not linear in s, so this pair of positions differs from any other: one base pitch from the
     start of contact A gives another value (checked below: the test tells them apart).
     e(s) is the thermal flank approach of analytic.coupling, checked against closed forms in
-    tests/analytic/test_coupling*.py; here only the positions are under test."""
+    tests/analytic/test_coupling.py; here only the positions are under test."""
     mesh = "sun_planet"
     g = mesh_geometry(case.gearset, mesh)
-    from planetherm.geometry import gear_radii
-
     r = gear_radii(case.gearset, "sun")
     dt_sun = lambda radius: 60.0 - 40.0 * (np.asarray(radius) - r.root_m) / (r.tip_m - r.root_m)  # noqa: E731
     delta_t = {"sun": dt_sun, "planet": 0.0, "ring": 0.0}
